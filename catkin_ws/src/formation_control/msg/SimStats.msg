@@ -1,0 +1,17 @@
+# Published latched on /sim/stats by /sim (about once per wall second, and on every change).
+std_msgs/Header header
+# Simulated time since start [s] and physics steps done.
+float64 sim_time
+uint64 steps
+# Whether simulated time is held.
+bool paused
+# Real-time factor over the last report interval (simulated s per wall s).
+float64 real_time_factor
+# The requested speed-up (0 = as fast as possible).
+float64 speedup
+# Contacts counted since start (each begins once), current contacts, bounds exits.
+uint32 robot_contacts
+uint32 obstacle_contacts
+uint32 bounds_exits
+# Robots simulated.
+string[] robots

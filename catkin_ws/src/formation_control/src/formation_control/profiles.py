@@ -1,0 +1,112 @@
+"""Robot profiles: geometry and wheel limits, from ``config/profiles.yaml`` (the one source).
+
+Differential drive (thesis eq. 3.2): v = (vR + vL) / 2, w = (vR - vL) / L, with wheel rim
+speeds vR, vL [m/s] and axle length L [m]. Commands are saturated by scaling both wheels by the
+same factor, which keeps the path curvature w / v (thesis_model.md section 1).
+"""
+import math
+import os
+from dataclasses import dataclass
+from typing import Optional
+
+import yaml
+
+PROFILES_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                             '..', '..', 'config', 'profiles.yaml')
+
+
+@dataclass(frozen=True)
+class RobotProfile:
+    """One robot type. Lengths [m], speeds [m/s], accelerations [m/s^2]."""
+    name: str
+    radius: float           # body radius Rr
+    wheel_radius: float
+    axle: float             # wheel separation L
+    wheel_limit: float      # nominal wheel rim speed limit (what controllers plan with)
+    wheel_clamp: float      # hard clamp applied by the hardware (>= wheel_limit)
+    accel_limit: Optional[float] = None
+    steps_per_rev: Optional[int] = None   # stepper robots: motor steps per wheel turn
+
+    @property
+    def max_v(self):
+        """Largest forward speed [m/s] (both wheels at the limit)."""
+        return self.wheel_limit
+
+    @property
+    def max_w(self):
+        """Largest turn rate on the spot [rad/s]."""
+        return 2.0 * self.wheel_limit / self.axle
+
+    @property
+    def metres_per_step(self):
+        """Rim travel per motor step [m] (stepper robots only)."""
+        return 2.0 * math.pi * self.wheel_radius / self.steps_per_rev
+
+    def wheels(self, v, w):
+        """(right, left) rim speeds [m/s] for a unicycle command (eq. 3.2 inverted)."""
+        half = 0.5 * w * self.axle
+        return v + half, v - half
+
+    def unicycle(self, right, left):
+        """(v, w) from rim speeds [m/s] (eq. 3.2)."""
+        return 0.5 * (right + left), (right - left) / self.axle
+
+    def saturate(self, v, w, limit=None):
+        """Scale (v, w) so that neither wheel exceeds ``limit`` (default: ``wheel_limit``).
+
+        Both wheels are scaled by one factor, so the curvature w / v is kept.
+        """
+        limit = self.wheel_limit if limit is None else limit
+        right, left = self.wheels(v, w)
+        peak = max(abs(right), abs(left))
+        if peak <= limit:
+            return v, w
+        s = limit / peak
+        return v * s, w * s
+
+
+_ALLOWED = {'radius', 'wheel_diameter', 'axle', 'wheel_limit', 'steps_per_rev',
+            'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit'}
+
+
+def _from_dict(name, d, source):
+    unknown = set(d) - _ALLOWED
+    if unknown:
+        raise ValueError('%s: profile %r: unknown key(s) %s; allowed: %s'
+                         % (source, name, sorted(unknown), sorted(_ALLOWED)))
+    try:
+        wheel_radius = 0.5 * float(d['wheel_diameter'])
+        steps = d.get('steps_per_rev')
+        if steps:
+            per_step = 2.0 * math.pi * wheel_radius / steps
+            limit = d['wheel_limit_steps'] * per_step
+            clamp = d.get('wheel_clamp_steps', d['wheel_limit_steps']) * per_step
+        else:
+            limit = float(d['wheel_limit'])
+            clamp = float(d.get('wheel_clamp', limit))
+        return RobotProfile(name=name, radius=float(d['radius']), wheel_radius=wheel_radius,
+                            axle=float(d['axle']), wheel_limit=limit, wheel_clamp=clamp,
+                            accel_limit=d.get('accel_limit'),
+                            steps_per_rev=int(steps) if steps else None)
+    except KeyError as e:
+        raise ValueError('%s: profile %r: missing key %s' % (source, name, e)) from None
+
+
+def load_profiles(path=PROFILES_FILE):
+    """All profiles in a YAML file, as {name: RobotProfile}."""
+    with open(path) as f:
+        data = yaml.safe_load(f)
+    return {name: _from_dict(name, d, path) for name, d in data.items()}
+
+
+_CACHE = {}
+
+
+def get_profile(name):
+    """The named profile from the package's profiles file; ValueError names the choices."""
+    if not _CACHE:
+        _CACHE.update(load_profiles())
+    if name not in _CACHE:
+        raise ValueError('unknown robot profile %r; choose one of %s (config/profiles.yaml)'
+                         % (name, sorted(_CACHE)))
+    return _CACHE[name]

@@ -1,0 +1,9 @@
+"""Shared pytest setup: make the ROS-free cores importable without sourcing devel/setup.bash."""
+import os
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+for pkg in ('formation_control',):
+    src = os.path.join(ROOT, 'catkin_ws', 'src', pkg, 'src')
+    if src not in sys.path:
+        sys.path.insert(0, src)
