@@ -14,7 +14,7 @@ APT_PACKAGES=(
   ros-message-generation ros-message-runtime python3-genpy python3-genmsg python3-catkin
   rosbash python3-rosnode python3-rostopic python3-rosservice python3-rosparam
   ros-std-msgs ros-geometry-msgs ros-nav-msgs ros-sensor-msgs ros-visualization-msgs
-  libstd-msgs-dev libgeometry-msgs-dev python3-yaml
+  libstd-msgs-dev libgeometry-msgs-dev python3-yaml python3-numpy python3-matplotlib python3-tf2-msgs
   rviz xvfb xauth imagemagick procps
 )
 

@@ -6,4 +6,4 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 for pkg in ('formation_control',):
     src = os.path.join(ROOT, 'catkin_ws', 'src', pkg, 'src')
     if src not in sys.path:
-        sys.path.insert(0, src)
+        sys.path.append(src)   # after devel space, which carries the generated messages

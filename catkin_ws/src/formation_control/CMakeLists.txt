@@ -12,6 +12,9 @@ add_message_files(FILES
   Contact.msg
   SimStats.msg
 )
+add_service_files(FILES
+  RobotFault.srv
+)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs)

@@ -1,0 +1,33 @@
+# Formation control workspace. `make setup` once, then `make test`; `make demo` shows the team.
+SHELL := /bin/bash
+VENV := .venv
+STAMP := catkin_ws/devel/setup.bash
+# Debian's ROS lives in /usr/bin/python3; the venv (system site packages) adds the pins.
+RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
+PYTEST_ARGS ?=
+
+.PHONY: setup test test-unit test-ros bench soak demo clean
+
+setup:
+	bash scripts/setup.sh
+
+$(STAMP):
+	bash scripts/setup.sh
+
+test: setup
+	$(RUN) python -m pytest tests $(PYTEST_ARGS)
+
+test-unit: $(STAMP)
+	$(RUN) python -m pytest tests/unit $(PYTEST_ARGS)
+
+test-ros: $(STAMP)
+	$(RUN) python -m pytest tests/ros $(PYTEST_ARGS)
+
+bench: $(STAMP)
+	$(RUN) python benchmarks/run.py
+
+demo: $(STAMP)
+	$(RUN) python scripts/demo.py
+
+clean:
+	rm -rf catkin_ws/build catkin_ws/devel $(VENV) .pytest_cache
