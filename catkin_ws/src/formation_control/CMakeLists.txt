@@ -11,6 +11,7 @@ add_message_files(FILES
   LeaderState.msg
   Contact.msg
   SimStats.msg
+  ControllerState.msg
 )
 add_service_files(FILES
   RobotFault.srv

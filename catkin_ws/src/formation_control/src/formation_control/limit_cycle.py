@@ -65,26 +65,36 @@ cycle Rc, and changes the decisions (thesis_model.md section 7, last note):
 * Release (instead of the sign test): the robot leaves the orbit as soon as (1) the reference
   point is outside Rk, (2) the reference's own path ahead (over Ri + Rk) does not enter Rk,
   (3) the straight segments robot -> reference and robot -> T' (T' = the reference extrapolated
-  by Rc) clear Rk, and (4) the robot's heading is within ``heading_tol_deg`` of the bearing to T'.
-  The tracking controller then pulls the robot straight to a reference that is not behind the
-  obstacle. With no reference given (``ref=None``) the sign test of Algorithm 1 is used.
-  The robot also lets go when it leaves Ri + h.
+  by Rc) clear Rk, and (4) the heading roughly points to T': within ``heading_tol_deg`` of the
+  bearing, or the turn toward T' is away from the obstacle (a left turn on a clockwise orbit,
+  which keeps the obstacle on the right, and conversely). For a reference path through the
+  obstacle's centre the cycle crosses the path at right angles, so (4) must accept ~90 deg
+  there, or the robot would loop once more. The tracking controller then pulls the robot
+  straight to a reference that is not behind the obstacle. The robot also lets go when it leaves
+  Ri + h. With no reference given (``ref=None``) Algorithm 1's sign test is used.
 * Hysteresis: a released obstacle is disarmed until the robot leaves Ri + h (h = ``hysteresis``,
   default delta / 2). A disarmed obstacle recaptures only as a safety net, inside Rc, when the
   predicted path enters the bare collision disc Ro + Rr, or inside Rk while closing. This removes
   the chatter at Dj = Ri between Algorithms 1 and 2 (thesis_model.md section 7).
-* The nominal speed v_nominal is above the reference's (generic 0.25 m/s against 0.14 - 0.18 m/s),
-  so an avoiding robot loses no ground; it is saturated by the caller with the wheel limits
-  (``RobotProfile.saturate``, which keeps the curvature).
+* Speed: v_nominal is above the reference's speed (generic 0.25 m/s against 0.14 - 0.18 m/s)
+  so an avoiding robot that fell behind loses no more ground. It is paced (``pace``, default
+  on): while the robot is ahead of its reference along the reference's direction by lead [m],
+  v = v_nominal clip(1 - lead / Rc, pace_min, 1), so a fast robot does not reach the far side
+  long before a slow reference has crossed the obstacle and loop again (at the e-puck2 scale the
+  reference needs ~17 s to cross, one loop takes ~25 s). The thesis's constant v is
+  ``pace=False``; thd' is computed at the commanded v either way. The caller saturates (v, w)
+  with the wheel limits (``RobotProfile.saturate``, which keeps the curvature).
 
 Defaults per profile (``LimitCycleAvoider.for_profile``; scale with the robot radius Rr)
 --------------------------------------------------------------------------------------
 delta = 2 Rr (generic 0.21 m, as the measured prototype's 0.2 m that kept every pair >= 0.28 m
 apart; e-puck2 0.07 m), eps_c = delta / 4 (the cycle sits 0.75 delta outside contact, the entry
-is eps_c outside the cycle), clear_margin = delta / 2, hysteresis = delta / 2; k = 1.8
-(simulations, generic) and 2.2 (experiments, e-puck2); v_nominal 0.25 m/s (generic: on the
-cycle around a 0.14 m obstacle the outer wheel runs at the 0.30 m/s limit) and 0.05 m/s
-(e-puck2: ~40 % of its 0.129 m/s wheel limit, 2.5 - 3.5 times the E-scenario references).
+at Ri is eps_c outside the cycle), clear_margin = delta / 2 (Rk halfway between contact and
+Ri), hysteresis = delta / 2; k = 1.8 (simulations, generic) and 2.2 (experiments, e-puck2);
+v_nominal 0.25 m/s (generic, as the prototype; on the cycle around a 0.14 m obstacle the outer
+wheel then runs at the 0.30 m/s limit) and 0.03 m/s (e-puck2: 2x the E-scenario reference of
+0.014 m/s and 1.4x its fastest slot, ~23 % of the 0.129 m/s wheel limit, leaving room to turn).
+The field gain g = 1, pace_min = 0.2, heading_tol_deg = 75.
 
 Lengths [m], speeds [m/s], angles [rad] unless a name ends in ``_deg``; REP 103. No ROS import.
 """
@@ -335,7 +345,8 @@ class LimitCycleAvoider:
     k : float
         Orientation gain [1/s], > 0. Thesis: 1.8 (simulations), 2.2 (experiments).
     v_nominal : float
-        Constant forward speed while avoiding [m/s], > 0.
+        Nominal forward speed while avoiding [m/s], > 0 (the thesis's constant v; the upper
+        bound of the paced speed).
     hysteresis : float, optional
         h [m], >= 0: a released obstacle re-arms beyond Ri + h. Default delta / 2.
     form : str, optional
@@ -350,6 +361,11 @@ class LimitCycleAvoider:
         Release when the heading is within this of the bearing to the reference [deg].
     robot_direction : int
         Orbit direction for obstacles of kind 'robot' (thesis: -1, counter-clockwise).
+    pace : bool
+        Slow down on the orbit while ahead of the reference (module docstring); False keeps
+        the thesis's constant v_nominal.
+    pace_min : float
+        Lowest paced speed as a fraction of v_nominal, in (0, 1].
     literal : bool
         True: the printed algorithm (module docstring), the baseline.
 
@@ -381,7 +397,7 @@ class LimitCycleAvoider:
                              'delta = %g' % (self.eps_c, self.delta))
         self.k = finite('k', k, 0.0)
         self.v_nominal = finite('v_nominal', v_nominal, 0.0)
-        self.hysteresis = (0.5 * self.delta if hysteresis is None
+        self.hysteresis = (HYSTERESIS_PER_DELTA * self.delta if hysteresis is None
                            else finite('hysteresis', hysteresis, 0.0, strict=False))
         self.literal = bool(literal)
         self.form = ('printed' if self.literal else 'normalised') if form is None else form
@@ -412,7 +428,7 @@ class LimitCycleAvoider:
     def for_profile(cls, profile, **overrides):
         """An avoider with the defaults for a ``profiles.RobotProfile`` (module docstring).
 
-        delta = 2 Rr, eps_c = delta / 4, hysteresis = delta / 2, and v_nominal, k from
+        delta = 2 Rr, eps_c = delta / 4, hysteresis = clear_margin = delta / 2, v_nominal, k from
         ``PROFILE_DEFAULTS`` (unknown profile names: v_nominal = 0.8 wheel_limit, k = 1.8).
         Any constructor argument may be overridden.
         """
@@ -488,7 +504,8 @@ class LimitCycleAvoider:
         pose : (float, float, float)
             Robot pose (x [m], y [m], theta [rad]).
         obstacles : iterable of Obstacle
-            Everything to avoid this tick (not the robot itself).
+            Everything to avoid this tick (not the robot itself), with unique names; their
+            current positions (a moving team-mate re-centres its cycle every tick).
         ref : trajectories.Reference, optional
             The reference the tracking controller follows (used for the capture prediction,
             the orbit direction and the release). Ignored when ``literal``.

@@ -1,0 +1,14 @@
+# S4 without failures: 4 robots in a rhombus of side 1 m on the circle r = 4 m, T = 180 s
+# (thesis chapter 4, thesis_model.md section 7). Followers must hold their slots.
+name: s4_nominal
+robots: [robot0, robot1, robot2, robot3]
+profile: generic
+formation: rhombus
+trajectory: {type: circle, center: [0, 0], radius: 4.0, period: 180}
+mode: failover
+localization: ideal
+expect:
+  - {after: 60, until: 240, max_slot_error: 0.02}
+  - {after: 60, until: 240, robot: robot0, max_tracking_error: 0.01}
+  - {always: {min_distance: 0.5, max_contacts: 0}}
+duration: 240

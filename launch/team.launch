@@ -1,0 +1,40 @@
+<!-- The whole team (INTERFACE.md "Launch"). From the repository root:
+       roslaunch launch/team.launch                              # the S4 setup, real time
+       roslaunch launch/team.launch scenario:=s3_1 speedup:=5 rviz:=true
+       roslaunch launch/team.launch robots:=6                    # quick start, no file
+     The per-robot part (launch/robot.launch per robot) is generated from the scenario by
+     /team/bringup: roslaunch XML cannot loop. -->
+<launch>
+  <arg name="scenario" default="$(find formation_control)/scenarios/s4_nominal.yaml"
+       doc="scenario file (path, or the name of one in formation_control/scenarios)"/>
+  <arg name="robots" default="0" doc="robot count robot0..N-1 instead of the scenario's (0 = file)"/>
+  <arg name="sim" default="true" doc="false: drivers and overhead localization (later issues)"/>
+  <arg name="localization" default="ideal" doc="ideal | camera (camera: later issue)"/>
+  <arg name="rviz" default="false"/>
+  <arg name="speedup" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+  <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
+  <arg name="start_paused" default="false" doc="hold simulated time at 0 until /sim/resume"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <node if="$(arg sim)" pkg="formation_control" type="sim" name="sim" output="screen" required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="robots" value="$(arg robots)"/>
+    <param name="localization" value="$(arg localization)"/>
+    <param name="speedup" value="$(arg speedup)"/>
+    <param name="clock_period" value="$(arg clock_period)"/>
+    <param name="start_paused" value="$(arg start_paused)"/>
+  </node>
+
+  <group ns="team">
+    <node pkg="formation_control" type="team_bringup" name="bringup" output="screen" required="true">
+      <param name="scenario" value="$(arg scenario)"/>
+      <param name="robots" value="$(arg robots)"/>
+      <param name="sim" value="$(arg sim)"/>
+      <param name="localization" value="$(arg localization)"/>
+      <param name="robot_launch" value="$(dirname)/robot.launch"/>
+    </node>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/team.rviz"/>
+</launch>

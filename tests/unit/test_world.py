@@ -1,0 +1,172 @@
+"""The simulator's physics (formation_control.kinematics and .world), without ROS."""
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from formation_control.kinematics import integrate_unicycle, saturate_wheels
+from formation_control.profiles import get_profile, load_profiles
+from formation_control.world import DiscObstacle, WheelNoise, World
+
+
+def test_exact_integration_ends_on_the_analytic_pose():
+    v, w, dt = 0.1, 0.5, 0.01
+    x = y = th = 0.0
+    for _ in range(1000):          # 10 s in 1000 steps
+        x, y, th = integrate_unicycle(x, y, th, v, w, dt)
+    T = 10.0
+    xa, ya = v / w * math.sin(w * T), v / w * (1.0 - math.cos(w * T))
+    assert math.hypot(x - xa, y - ya) < 1e-6
+    assert th == pytest.approx(math.atan2(math.sin(w * T), math.cos(w * T)), abs=1e-9)
+
+
+def test_integration_of_a_straight_segment_and_arrays():
+    x, y, th = integrate_unicycle(np.zeros(3), np.zeros(3), np.array([0.0, math.pi / 2, 1.0]),
+                                  np.array([1.0, 1.0, 0.0]), np.zeros(3), 2.0)
+    assert np.allclose(x, [2.0, 0.0, 0.0]) and np.allclose(y, [0.0, 2.0, 0.0])
+
+
+def test_euler_would_miss_the_arc_by_far_more():
+    """A control that the accuracy test can fail: one Euler step per 10 ms is off by >1e-4."""
+    v, w, dt = 0.1, 0.5, 0.01
+    x = y = th = 0.0
+    for _ in range(1000):
+        x, y, th = x + v * dt * math.cos(th), y + v * dt * math.sin(th), th + w * dt
+    xa, ya = v / w * math.sin(5.0), v / w * (1.0 - math.cos(5.0))
+    assert math.hypot(x - xa, y - ya) > 1e-4
+
+
+def test_profiles_match_the_references():
+    e = get_profile('epuck2')
+    assert e.radius == 0.035 and e.axle == 0.053 and e.wheel_radius == pytest.approx(0.0205)
+    assert e.wheel_limit == pytest.approx(1000 * math.pi * 0.041 / 1000)   # 0.1288 m/s
+    assert e.wheel_clamp == pytest.approx(1100 * math.pi * 0.041 / 1000)
+    g = get_profile('generic')
+    assert (g.radius, g.axle, g.wheel_limit) == (0.105, 0.16, 0.30)
+    with pytest.raises(ValueError, match='unknown robot profile'):
+        get_profile('turtle')
+
+
+def test_profile_file_rejects_unknown_keys(tmp_path):
+    p = tmp_path / 'bad.yaml'
+    p.write_text('x: {radius: 1, axle: 1, wheel_diameter: 1, wheel_limit: 1, colour: red}\n')
+    with pytest.raises(ValueError, match='colour'):
+        load_profiles(str(p))
+
+
+@pytest.mark.parametrize('v,w', [(1.0, 2.0), (-0.5, 4.0), (0.0, 10.0), (0.2, 0.1)])
+def test_saturation_keeps_curvature_and_limits_each_wheel(v, w):
+    p = get_profile('generic')
+    vs, ws = p.saturate(v, w)
+    r, l = p.wheels(vs, ws)
+    assert max(abs(r), abs(l)) <= p.wheel_limit + 1e-12
+    if v:
+        assert ws / vs == pytest.approx(w / v)
+    else:
+        assert vs == 0
+    r0, l0 = p.wheels(v, w)
+    if max(abs(r0), abs(l0)) <= p.wheel_limit:
+        assert (vs, ws) == (v, w)
+    rr, ll = saturate_wheels(np.array([0.6, 0.1]), np.array([0.3, -0.2]), 0.3)
+    assert np.allclose(rr, [0.3, 0.1]) and np.allclose(ll, [0.15, -0.2])
+
+
+def make_world(n=1, **kw):
+    return World(['robot%d' % i for i in range(n)], get_profile('generic'),
+                 [(i * 1.0, 0.0, 0.0) for i in range(n)], **kw)
+
+
+def test_world_applies_saturated_commands():
+    w = make_world()
+    w.set_command('robot0', 1.0, 1.0)
+    w.step()
+    v, om = w.applied[0]
+    assert om / v == pytest.approx(1.0)
+    assert max(abs(x) for x in w.wheels[0]) == pytest.approx(0.30)
+
+
+def test_watchdog_stops_a_robot_and_can_be_disabled():
+    for timeout, moving in ((0.5, False), (None, True)):
+        w = make_world(cmd_timeout=timeout)
+        w.set_command('robot0', 0.2, 0.0)
+        for _ in range(100):            # 1 s, no new command
+            w.step()
+        assert (w.applied[0, 0] != 0.0) == moving
+
+
+def test_non_finite_commands_are_refused_and_stop_the_robot():
+    w = make_world()
+    w.set_command('robot0', 0.2, 0.0)
+    w.step()
+    err = w.set_command('robot0', float('nan'), 0.0)
+    assert 'non-finite' in err and 'robot0' in err
+    assert w.set_command('robot0', 0.1, float('inf')) is not None
+    w.step()
+    assert tuple(w.applied[0]) == (0.0, 0.0)
+
+
+def test_contacts_are_reported_once_and_counted():
+    w = World(['a', 'b'], get_profile('generic'), [(0, 0, 0), (1.0, 0, math.pi)],
+              obstacles=[DiscObstacle(0.5, 2.0, 0.2)], bounds=(-1, -1, 3, 1.5))
+    events = []
+    for _ in range(500):
+        w.set_command('a', 0.2, 0.0)
+        w.set_command('b', 0.2, 0.0)
+        events += w.step()
+    robot = [e for e in events if e.kind == 'robot']
+    assert len(robot) == 1 and robot[0].distance < 0.21 and w.counts['robot'] == 1
+    # turn a towards the obstacle and out of bounds
+    w2 = World(['a'], get_profile('generic'), [(0.5, 1.0, math.pi / 2)],
+               obstacles=[DiscObstacle(0.5, 2.0, 0.2)], bounds=(-1, -1, 3, 1.5))
+    ev = []
+    for _ in range(400):
+        w2.set_command('a', 0.2, 0.0)
+        ev += w2.step()
+    kinds = [e.kind for e in ev]
+    assert kinds.count('obstacle') == 1 and kinds.count('bounds') == 1
+    assert w2.counts == {'robot': 0, 'obstacle': 1, 'bounds': 1}
+
+
+def test_frozen_robot_ignores_commands():
+    w = make_world()
+    w.set_frozen('robot0')
+    w.set_command('robot0', 0.2, 0.0)
+    w.step()
+    assert w.pose[0, 0] == 0.0
+
+
+def test_wheel_noise_is_seeded_and_biased_per_robot():
+    def run(seed):
+        w = make_world(2, noise=WheelNoise(bias_std=0.01, factor_std=0.05, seed=seed))
+        for _ in range(200):
+            w.set_command('robot0', 0.2, 0.0)
+            w.set_command('robot1', 0.2, 0.0)
+            w.step()
+        return w.pose.copy()
+    a, b, c = run(1), run(1), run(2)
+    assert np.array_equal(a, b) and not np.allclose(a, c)
+    assert abs(a[0, 1]) > 1e-4   # a bias makes a straight command curve
+
+
+def test_acceleration_limit():
+    w = make_world(accel_limit=0.5)
+    w.set_command('robot0', 0.3, 0.0)
+    w.step()
+    assert w.applied[0, 0] == pytest.approx(0.005)
+
+
+def test_core_imports_without_rospy(tmp_path):
+    """The ROS-free core must not import rospy (style guide: cores never import rospy)."""
+    code = ("import sys; sys.modules['rospy'] = None\n"
+            "import importlib, pkgutil, formation_control\n"
+            "for m in pkgutil.iter_modules(formation_control.__path__):\n"
+            "    if m.name not in ('msg', 'srv'): importlib.import_module('formation_control.' + m.name)\n"
+            "print('ok')\n")
+    import os
+    src = os.path.join(os.path.dirname(__file__), '..', '..', 'catkin_ws', 'src',
+                       'formation_control', 'src')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         env=dict(os.environ, PYTHONPATH=src))
+    assert out.returncode == 0 and out.stdout.strip() == 'ok', out.stderr
