@@ -1,0 +1,189 @@
+"""Metrics of a recorded run (INTERFACE.md "Scenarios", definitions), on arrays; no ROS.
+
+* slot error: distance from a follower's ground-truth position to its slot computed from the
+  current leader's ground-truth pose and the slot (l, phi) (eq. 3.6);
+* leader tracking error: distance from the leader's ground truth to the reference position;
+* min distance: between robot centres, failed robots included;
+* re-formed: every follower within 5 cm of its slot for 5 s.
+Roles over time come from the controllers' own reports (ControllerState: the role each robot
+acted on); a robot whose reports stop (killed) has no role from then on.
+"""
+import math
+
+import numpy as np
+
+STALE = 0.5          # [s] a robot whose last state is older has no role
+REFORM_TOL = 0.05    # [m]
+REFORM_HOLD = 5.0    # [s]
+
+
+class Timeline:
+    """Ground truth of every robot on one time grid, and each robot's role at each instant."""
+
+    def __init__(self, run, robots, n_roles):
+        self.robots = list(robots)
+        ref = max(robots, key=lambda r: len(run.ground_truth[r].t))
+        self.t = run.ground_truth[ref].t
+        n, k = len(self.t), len(robots)
+        self.x, self.y, self.th = np.zeros((k, n)), np.zeros((k, n)), np.zeros((k, n))
+        for i, r in enumerate(robots):
+            g = run.ground_truth[r]
+            if len(g.t) == 0:
+                self.x[i] = self.y[i] = np.nan
+                continue
+            self.x[i] = np.interp(self.t, g.t, g.x)
+            self.y[i] = np.interp(self.t, g.t, g.y)
+            self.th[i] = np.interp(self.t, g.t, np.unwrap(g.theta))
+        self.role = np.full((k, n), -1, dtype=int)
+        for i, r in enumerate(robots):
+            s = run.states[r]
+            if len(s.t) == 0:
+                continue
+            j = np.searchsorted(s.t, self.t, side='right') - 1
+            ok = (j >= 0) & (self.t - s.t[np.clip(j, 0, None)] <= STALE)
+            self.role[i] = np.where(ok, s.role[np.clip(j, 0, None)], -1)
+        self.n_roles = n_roles
+
+    def window(self, after=None, until=None):
+        m = np.ones(len(self.t), dtype=bool)
+        if after is not None:
+            m &= self.t >= after
+        if until is not None:
+            m &= self.t <= until
+        return m
+
+    def roles_at(self, t):
+        """The role table the robots acted on at t: robot name per role, "" when vacant."""
+        j = min(np.searchsorted(self.t, t), len(self.t) - 1)
+        slots = [''] * self.n_roles
+        for i, r in enumerate(self.robots):
+            role = self.role[i, j]
+            if 0 <= role < self.n_roles:
+                slots[role] = r if not slots[role] else slots[role] + '+' + r   # '+': conflict
+        return slots
+
+
+def slot_errors(tl, slots):
+    """(k, n) slot error of each robot while it is a follower (NaN otherwise)."""
+    err = np.full(tl.x.shape, np.nan)
+    leader = np.argmax(tl.role == 0, axis=0)
+    has_leader = (tl.role == 0).any(axis=0)
+    lx, ly, lth = (a[leader, np.arange(len(tl.t))] for a in (tl.x, tl.y, tl.th))
+    for i in range(len(tl.robots)):
+        for k, s in enumerate(slots, start=1):
+            m = (tl.role[i] == k) & has_leader
+            sx = lx + s.l * np.cos(s.phi + lth)
+            sy = ly + s.l * np.sin(s.phi + lth)
+            err[i, m] = np.hypot(tl.x[i] - sx, tl.y[i] - sy)[m]
+    return err
+
+
+def leader_errors(tl, trajectory):
+    """(n,) distance of the current leader to the reference position (NaN without leader)."""
+    ref = np.array([trajectory.position(t) for t in tl.t]).reshape(-1, 2)
+    err = np.full(len(tl.t), np.nan)
+    for i in range(len(tl.robots)):
+        m = tl.role[i] == 0
+        err[m] = np.hypot(tl.x[i] - ref[:, 0], tl.y[i] - ref[:, 1])[m]
+    return err
+
+
+def robot_tracking_errors(tl, trajectory, slots):
+    """(k, n): each robot's distance to what it should track (reference or slot)."""
+    err = slot_errors(tl, slots)
+    lead = leader_errors(tl, trajectory)
+    for i in range(len(tl.robots)):
+        m = tl.role[i] == 0
+        err[i, m] = lead[m]
+    return err
+
+
+def min_distances(tl):
+    """(n,) smallest centre distance between any two robots at each instant."""
+    k = len(tl.robots)
+    if k < 2:
+        return np.full(len(tl.t), np.inf)
+    d = np.full(len(tl.t), np.inf)
+    for i in range(k):
+        for j in range(i + 1, k):
+            d = np.fmin(d, np.hypot(tl.x[i] - tl.x[j], tl.y[i] - tl.y[j]))
+    return d
+
+
+def obstacle_clearance(tl, obstacles, robot_radius):
+    """(n,) smallest surface clearance d - Ro - Rr to a static obstacle (inf without)."""
+    c = np.full(len(tl.t), np.inf)
+    for (ox, oy, r) in obstacles:
+        for i in range(len(tl.robots)):
+            c = np.fmin(c, np.hypot(tl.x[i] - ox, tl.y[i] - oy) - r - robot_radius)
+    return c
+
+
+def rms(a):
+    a = a[np.isfinite(a)]
+    return float(np.sqrt(np.mean(a ** 2))) if len(a) else float('nan')
+
+
+def reformation_time(tl, slot_err, t_event):
+    """Seconds from t_event to the start of the first 5-s window with every follower within
+    5 cm of its slot (None if never)."""
+    m = tl.t >= t_event
+    t = tl.t[m]
+    followers = np.isfinite(slot_err[:, m])
+    ok = np.where(followers, slot_err[:, m] <= REFORM_TOL, True).all(axis=0) \
+        & followers.any(axis=0)
+    start = None
+    for ti, good in zip(t, ok):
+        if not good:
+            start = None
+        elif start is None:
+            start = ti
+        elif ti - start >= REFORM_HOLD:
+            return start - t_event
+    return None
+
+
+def _fmt(x):
+    return None if x is None or not math.isfinite(x) else round(float(x), 6)
+
+
+def evaluate(expect, tl, slot_err, track_err, min_dist, clearance, n_contacts):
+    """Check the scenario's ``expect`` entries; returns a list of (ok, text)."""
+    results = []
+    for x in expect:
+        if 'roles' in x:
+            got = tl.roles_at(x['t'])
+            want = list(x['roles']) + [''] * (tl.n_roles - len(x['roles']))
+            results.append((got == want, 'roles at t=%g: expected %s, got %s' % (x['t'], want, got)))
+        win = tl.window(x.get('after'), x.get('until'))
+        if 'max_slot_error' in x:
+            e = np.nanmax(np.where(win, slot_err, np.nan)) if np.isfinite(slot_err[:, win]).any() \
+                else float('nan')
+            results.append((math.isfinite(e) and e <= x['max_slot_error'],
+                            'max slot error in [%s, %s]: %.4f m (limit %g m)'
+                            % (x.get('after'), x.get('until'), e, x['max_slot_error'])))
+        if 'max_tracking_error' in x:
+            if 'robot' in x:
+                row = track_err[tl.robots.index(x['robot'])]
+            else:
+                row = np.nanmax(track_err, axis=0)
+            vals = row[win & np.isfinite(row)]
+            e = float(vals.max()) if len(vals) else float('nan')
+            results.append((math.isfinite(e) and e <= x['max_tracking_error'],
+                            'max tracking error%s in [%s, %s]: %.4f m (limit %g m)'
+                            % (' of ' + x['robot'] if 'robot' in x else '', x.get('after'),
+                               x.get('until'), e, x['max_tracking_error'])))
+        a = x.get('always') or {}
+        if 'min_distance' in a:
+            d = float(np.min(min_dist))
+            results.append((d >= a['min_distance'], 'min inter-robot distance %.4f m (limit %g m)'
+                            % (d, a['min_distance'])))
+        if 'min_obstacle_clearance' in a:
+            c = float(np.min(clearance))
+            results.append((c >= a['min_obstacle_clearance'],
+                            'min obstacle clearance d - Ro - Rr %.4f m (limit %g m)'
+                            % (c, a['min_obstacle_clearance'])))
+        if 'max_contacts' in a:
+            results.append((n_contacts <= a['max_contacts'], 'contacts %d (limit %d)'
+                            % (n_contacts, a['max_contacts'])))
+    return results
