@@ -6,7 +6,7 @@ STAMP := catkin_ws/devel/setup.bash
 RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
 PYTEST_ARGS ?=
 
-.PHONY: setup test test-unit test-ros bench soak demo clean
+.PHONY: setup test test-unit test-ros bench demo clean
 
 setup:
 	bash scripts/setup.sh
@@ -26,8 +26,9 @@ test-ros: $(STAMP)
 bench: $(STAMP)
 	$(RUN) python benchmarks/run.py
 
+# The S4 team on its circle (the leader-failure demo arrives with the role manager).
 demo: $(STAMP)
-	$(RUN) python scripts/demo.py
+	$(RUN) rosrun formation_control run_scenario s4_nominal --out out/demo
 
 clean:
 	rm -rf catkin_ws/build catkin_ws/devel $(VENV) .pytest_cache

@@ -55,17 +55,22 @@ class Proc:
         with open(self.log_path, 'rb') as f:
             return f.read().decode('utf-8', 'replace')
 
-    def stop(self, timeout=15.0):
-        if self.alive():
+    def stop(self, timeout=20.0):
+        """SIGINT to the group; wait until every process of the group is gone (a wrapper such as
+        rosbag exits before its recorder child), then SIGKILL the rest."""
+        try:
+            os.killpg(self.popen.pid, signal.SIGINT)
+        except ProcessLookupError:
+            pass
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            self.popen.poll()
             try:
-                os.killpg(self.popen.pid, signal.SIGINT)
+                os.killpg(self.popen.pid, 0)
             except ProcessLookupError:
-                pass
-            try:
-                self.popen.wait(timeout)
-            except subprocess.TimeoutExpired:
-                pass
-        try:   # children left in the group (roslaunch's nodes) go too
+                break
+            time.sleep(0.05)
+        try:
             os.killpg(self.popen.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass

@@ -1,0 +1,199 @@
+"""Benchmarks (``make bench``): prints one table. Figures are measured in this run, on this
+machine; compare ratios within one run, not across machines.
+
+Rows:
+  sim alone: real-time factor with 4 / 16 / 64 moving robots (speedup 0 = as fast as possible,
+      ground truth at 30 Hz, one subscriber per ground-truth topic in a separate process,
+      localization none, watchdog off so one command keeps each robot moving);
+  physics step: wall time of World.step (pure module) per step;
+  speedup: achieved against requested real-time factor, 4 robots;
+  controller update: FormationController.step (pure module), follower with 3 robot obstacles;
+  pose -> cmd_vel latency through ROS (median, p99), 4 and 32 controllers, speedup 1;
+  S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible).
+"""
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', 'tests'))
+from harness import RosEnv  # noqa: E402
+
+ROWS = []
+
+
+def row(what, value, unit, conditions):
+    ROWS.append((what, value, unit, conditions))
+    print('  %-44s %12s %-8s %s' % (what, value, unit, conditions), flush=True)
+
+
+def bench_pure():
+    from formation_control.formation_controller import FormationController
+    from formation_control.limit_cycle import Obstacle
+    from formation_control.posture import LeaderState
+    from formation_control.profiles import get_profile
+    from formation_control.scenario import load
+    from formation_control.world import World
+    p = get_profile('generic')
+    for n in (4, 16, 64):
+        w = World(['r%d' % i for i in range(n)], p, [(i * 0.5, 0, 0) for i in range(n)])
+        for i in range(n):
+            w.set_command('r%d' % i, 0.2, 0.1)
+        steps = 3000
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            w.step()
+        row('physics step, %d robots' % n, '%.1f' % ((time.perf_counter() - t0) / steps * 1e6),
+            'us', 'World.step, pure module')
+    scn = load('s4_nominal')
+    c = FormationController(p, scn.make_trajectory(), scn.slots, scn.controller)
+    ref = scn.make_trajectory().sample(10.0)
+    leader = LeaderState(ref.x, ref.y, ref.theta, ref.v, ref.w, 0.0, 0.0)
+    obs = [Obstacle('robot%d' % i, 10 + i, 10, p.radius, 'robot') for i in range(3)]
+    pose = scn.initial_pose('robot1')
+    n = 5000
+    t0 = time.perf_counter()
+    for k in range(n):
+        c.step(10.0 + k * 1e-3, pose, 1, leader, 10.0, obs)
+    row('controller update (follower)', '%.1f' % ((time.perf_counter() - t0) / n * 1e6), 'us',
+        'FormationController.step, 3 robot obstacles')
+
+
+SUBSCRIBER = r'''
+import sys, rospy
+from nav_msgs.msg import Odometry
+rospy.init_node('bench_sub')
+n = int(sys.argv[1])
+subs = [rospy.Subscriber('/r%d/ground_truth' % i, Odometry, lambda m: None, queue_size=10)
+        for i in range(n)]
+rospy.spin()
+'''
+
+DRIVER = r'''
+import sys, time, rospy
+from geometry_msgs.msg import Twist
+rospy.init_node('bench_drv')
+n = int(sys.argv[1])
+pubs = [rospy.Publisher('/r%d/mobile_base/cmd_vel' % i, Twist, queue_size=1, latch=True)
+        for i in range(n)]
+m = Twist(); m.linear.x = 0.1; m.angular.z = 0.05
+for p in pubs:
+    p.publish(m)
+rospy.spin()
+'''
+
+
+def sim_rtf(env, n, speedup, measure=8.0, extra=()):
+    from formation_control.msg import SimStats
+    import rospy
+    names = ' '.join('r%d' % i for i in range(n))
+    procs = [env.start([sys.executable, '-c', SUBSCRIBER, str(n)], 'sub%d' % n),
+             env.start([sys.executable, '-c', DRIVER, str(n)], 'drv%d' % n)]
+    time.sleep(2.0)
+    procs.append(env.start(['rosrun', 'formation_control', 'sim', '_robots:=' + names,
+                            '_speedup:=%g' % speedup, '_localization:=none',
+                            '_watchdog:=false', '_ground_truth_rate:=30', '_clock_period:=0.02']
+                           + list(extra), 'sim%d' % n))
+    got = []
+    sub = rospy.Subscriber('/sim/stats', SimStats, lambda m: got.append((time.monotonic(), m)))
+    deadline = time.monotonic() + 60
+    while (not got or got[-1][1].sim_time < 1.0) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    t0, s0 = time.monotonic(), got[-1][1].sim_time
+    time.sleep(measure)
+    t1, s1 = time.monotonic(), got[-1][1].sim_time
+    sub.unregister()
+    for p in reversed(procs):
+        p.stop()
+    return (s1 - s0) / (t1 - t0)
+
+
+def latency(env, n):
+    """Median and p99 [ms] from a pose's arrival to the controller's command's arrival, both
+    seen by this process."""
+    import rospy
+    from geometry_msgs.msg import PoseStamped, Twist
+    scn = os.path.join(HERE, '..', 'catkin_ws', 'src', 'formation_control', 'scenarios',
+                       's4_nominal.yaml')
+    procs = [env.launch('team.launch', 'team%d' % n, scenario=scn, robots=n, speedup=1)]
+    last_pose = {}
+    lat = []
+
+    def on_pose(m, r):
+        last_pose[r] = time.perf_counter()
+
+    def on_cmd(m, r):
+        if r in last_pose:
+            lat.append(time.perf_counter() - last_pose.pop(r))
+    subs = []
+    for i in range(n):
+        r = 'robot%d' % i
+        subs.append(rospy.Subscriber('/%s/pose' % r, PoseStamped, on_pose, r, tcp_nodelay=True))
+        subs.append(rospy.Subscriber('/%s/mobile_base/cmd_vel' % r, Twist, on_cmd, r,
+                                     tcp_nodelay=True))
+    deadline = time.monotonic() + 120
+    while len(lat) < 200 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    lat.clear()
+    time.sleep(8.0)
+    for s in subs:
+        s.unregister()
+    for p in procs:
+        p.stop()
+    lat.sort()
+    if not lat:
+        return float('nan'), float('nan')
+    return 1e3 * statistics.median(lat), 1e3 * lat[min(len(lat) - 1, int(0.99 * len(lat)))]
+
+
+def bench_ros():
+    tmp = tempfile.mkdtemp(prefix='fc_bench_')
+    env = RosEnv(tmp, 'bench')
+    env.start_master()
+    os.environ.update({k: env.env[k] for k in ('ROS_MASTER_URI', 'ROS_HOME', 'ROS_LOG_DIR',
+                                                'ROS_IP')})
+    import rospy
+    rospy.init_node('bench', disable_signals=True)
+    try:
+        for n in (4, 16, 64):
+            row('sim alone RTF, %d moving robots' % n, '%.1fx' % sim_rtf(env, n, 0), '',
+                'speedup 0 (max), GT 30 Hz, 1 subscriber/topic')
+        for s in (1, 5, 20, 50):
+            got = sim_rtf(env, 4, s, measure=6.0)
+            row('speedup requested %g, 4 robots' % s, '%.2fx' % got, '',
+                'achieved/requested = %.2f' % (got / s))
+        for n in (4, 32):
+            med, p99 = latency(env, n)
+            row('pose -> cmd_vel latency, %d robots' % n, '%.2f / %.2f' % (med, p99), 'ms',
+                'median / p99, team.launch speedup 1')
+    finally:
+        env.shutdown()
+
+
+def bench_s4():
+    out = tempfile.mkdtemp(prefix='fc_bench_s4_')
+    subprocess.run(['rosrun', 'formation_control', 'run_scenario', 's4_nominal', '--out', out,
+                    '--quiet'], check=False, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, 'report.json')) as f:
+        rep = json.load(f)
+    row('S4 4-robot run RTF', '%.1fx' % rep['real_time_factor'], '',
+        '%g s simulated in %.0f s wall, speedup 0' % (rep['duration_s'], rep['wall_time_s']))
+
+
+def main():
+    print('Benchmarks on %d cores (%s)' % (os.cpu_count(), ' '.join(os.uname()[2:3])))
+    print('  %-44s %12s %-8s %s' % ('what', 'value', 'unit', 'conditions'))
+    bench_pure()
+    bench_ros()
+    if '--quick' not in sys.argv:
+        bench_s4()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,86 @@
+"""Scenarios end to end through the runner: its own master, team.launch, rosbag, report."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+import rosbag
+
+from harness import ROOT, leftover_processes
+
+DATA = os.path.join(ROOT, 'tests', 'data')
+
+
+def run_scenario(ros_env, scenario, out, timeout=900):
+    return subprocess.run(['rosrun', 'formation_control', 'run_scenario', scenario, '--out',
+                           str(out), '--quiet'], env=ros_env.env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def report(out):
+    with open(os.path.join(str(out), 'report.json')) as f:
+        return json.load(f)
+
+
+AVOIDANCE = ['s3_1', 's3_2', 's3_3', 'e3_1']
+
+
+@pytest.mark.parametrize('name', AVOIDANCE)
+def test_avoidance_scenarios_meet_their_expectations(ros_env, tmp_path, name):
+    res = run_scenario(ros_env, name, tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    rep = report(tmp_path)
+    assert rep['passed'] and rep['contacts'] == 0
+    assert rep['min_obstacle_clearance_m'] > 0.0          # never closer than Ro + Rr
+    assert all(c['ok'] for c in rep['checks']) and len(rep['checks']) >= 3
+    assert os.path.getsize(tmp_path / 'paths.png') > 10000
+
+
+def test_s4_rhombus_holds_its_slots_and_records_the_bag(ros_env, tmp_path):
+    res = run_scenario(ros_env, 's4_nominal', tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    rep = report(tmp_path)
+    assert rep['leader_tracking_error_rms_m'] <= 0.005
+    assert rep['slot_error_rms_m'] <= 0.01
+    assert rep['min_inter_robot_distance_m'] > 0.9
+    with rosbag.Bag(str(tmp_path / 'run.bag')) as bag:
+        info = bag.get_type_and_topic_info().topics
+    for r in ('robot0', 'robot1', 'robot2', 'robot3'):
+        for t in ('ground_truth', 'pose', 'mobile_base/cmd_vel'):
+            assert info['/%s/%s' % (r, t)].message_count > 1000, (r, t)
+    for t in ('/team/heartbeat', '/team/leader_state', '/tf'):
+        assert info[t].message_count > 1000, t
+    assert info['/team/heartbeat'].msg_type == 'formation_control/Heartbeat'
+
+
+def test_kill_and_launch_events_run_in_paused_time(ros_env, tmp_path):
+    res = run_scenario(ros_env, os.path.join(DATA, 'kill_launch.yaml'), tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    beats = []
+    gt = []
+    with rosbag.Bag(str(tmp_path / 'run.bag')) as bag:
+        for topic, msg, _ in bag.read_messages(['/team/heartbeat', '/robot3/ground_truth']):
+            if topic == '/team/heartbeat' and msg.robot == 'robot3':
+                beats.append(msg.header.stamp.to_sec())
+            elif topic == '/robot3/ground_truth':
+                gt.append((msg.header.stamp.to_sec(), msg.pose.pose.position.x))
+    beats = np.array(beats)
+    before = beats[beats <= 20.0]
+    after = beats[beats > 20.0]
+    # killed at t = 20 with time paused: its last heartbeat is within one period of 20 s
+    assert 20.0 - before.max() <= 0.06
+    # back at t = 40 (time held while it started): heartbeats again from 40 s on
+    assert after.min() >= 40.0 - 1e-6 and after.min() <= 40.1
+    # a killed robot stops where it is
+    xs = [x for t, x in gt if 20.6 <= t <= 39.9]
+    assert max(xs) - min(xs) < 1e-9
+    assert report(tmp_path)['passed']
+
+
+def test_bad_scenario_stops_before_anything_starts(ros_env, tmp_path):
+    res = run_scenario(ros_env, os.path.join(DATA, 'bad_unknown_key.yaml'), tmp_path, timeout=60)
+    assert res.returncode == 2
+    assert 'bad_unknown_key.yaml' in res.stderr and 'colour' in res.stderr
+    assert 'Fix:' in res.stderr
+    assert not os.path.exists(tmp_path / 'logs')     # no master, no launch

@@ -1,0 +1,72 @@
+"""Scenario files: every packaged one loads; bad input names the file, the key and the fix."""
+import glob
+import math
+import os
+
+import pytest
+import yaml
+
+from formation_control import scenario as sc
+
+GOOD = {'name': 'x', 'robots': ['robot0', 'robot1'], 'formation': 'rhombus',
+        'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180},
+        'duration': 10}
+
+
+@pytest.mark.parametrize('path', sorted(glob.glob(os.path.join(sc.SCENARIO_DIR, '*.yaml'))))
+def test_packaged_scenarios_load(path):
+    s = sc.load(path)
+    assert s.name == os.path.basename(path)[:-5]
+    for r in s.robots:
+        assert all(math.isfinite(v) for v in s.initial_pose(r))
+
+
+def test_default_initial_poses_are_on_the_slots():
+    s = sc.parse(dict(GOOD, robots=['a', 'b', 'c', 'd']))
+    x0, y0, th0 = s.initial_pose('a')
+    assert (x0, y0) == pytest.approx((4.0, 0.0)) and th0 == pytest.approx(math.pi / 2)
+    for name, slot in zip('bcd', s.slots):
+        x, y, _ = s.initial_pose(name)
+        assert math.hypot(x - x0, y - y0) == pytest.approx(slot.l)
+        assert math.atan2(y - y0, x - x0) == pytest.approx(
+            math.atan2(math.sin(slot.phi + th0), math.cos(slot.phi + th0)))
+
+
+@pytest.mark.parametrize('change,words', [
+    ({'colour': 'red'}, ['colour', 'unknown key']),
+    ({'robots': ['robot0', 'robot0']}, ['robots', 'duplicate robot']),
+    ({'duration': None}, ['duration']),
+    ({'formation': 'hexagon'}, ['formation', 'unknown formation']),
+    ({'formation': {'slots': [{'l': 0.1, 'phi_deg': 0}]}}, ['formation.slots', 'closer than']),
+    ({'formation': {'slots': [{'l': 1.0}]}}, ['formation.slots[0]', 'phi_deg']),
+    ({'events': [{'t': 5, 'kill': 'robot7'}]}, ['events[0].kill', 'unknown robot']),
+    ({'events': [{'t': 5, 'explode': 'robot0'}]}, ['events[0]', 'explode']),
+    ({'trajectory': {'type': 'spiral'}}, ['trajectory']),
+    ({'profile': 'tank'}, ['profile', 'unknown robot profile']),
+    ({'mode': 'chaos'}, ['mode']),
+    ({'sim': {'warp': 9}}, ['sim.warp', 'unknown key']),
+    ({'expect': [{'t': 3, 'roles': ['robot9']}]}, ['expect[0].roles', 'robot9']),
+])
+def test_bad_scenarios_name_the_key_and_the_fix(tmp_path, change, words):
+    data = dict(GOOD, **change)
+    if change.get('duration', 1) is None:
+        del data['duration']
+    p = tmp_path / 'bad.yaml'
+    p.write_text(yaml.safe_dump(data))
+    with pytest.raises(sc.ScenarioError) as e:
+        sc.load(str(p))
+    msg = str(e.value)
+    assert str(p) in msg and 'Fix:' in msg
+    for w in words:
+        assert w in msg
+
+
+def test_unknown_scenario_name_lists_the_packaged_ones():
+    with pytest.raises(sc.ScenarioError, match='s4_nominal'):
+        sc.load('no_such_scenario')
+
+
+def test_robot_count_override():
+    s = sc.with_robot_count(sc.load('s4_nominal'), 6)
+    assert s.robots == ['robot%d' % i for i in range(6)]
+    assert len({tuple(round(v, 6) for v in s.initial_pose(r)[:2]) for r in s.robots}) == 6
