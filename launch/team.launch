@@ -14,6 +14,7 @@
   <arg name="speedup" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
   <arg name="start_paused" default="false" doc="hold simulated time at 0 until /sim/resume"/>
+  <arg name="sync" default="false" doc="lockstep: time waits for the controllers' answers (reproducible runs)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -24,6 +25,7 @@
     <param name="speedup" value="$(arg speedup)"/>
     <param name="clock_period" value="$(arg clock_period)"/>
     <param name="start_paused" value="$(arg start_paused)"/>
+    <param name="sync" value="$(arg sync)"/>
   </node>
 
   <group ns="team">
