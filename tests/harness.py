@@ -5,24 +5,14 @@ Every process the suite starts inherits ``FC_TEST_SESSION=<id>`` in its environm
 suite can prove at the end that no master or node outlived it (``leftover_processes``).
 """
 import os
-import signal
-import socket
 import subprocess
 import threading
 import time
 
+from formation_control.processes import free_port, stop_group  # noqa: F401 (re-exported)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH_DIR = os.path.join(ROOT, 'launch')
-
-
-def free_port():
-    """A free TCP port on loopback, never ROS's default 11311."""
-    while True:
-        with socket.socket() as s:
-            s.bind(('127.0.0.1', 0))
-            port = s.getsockname()[1]
-        if port != 11311:
-            return port
 
 
 def wait_until(predicate, timeout, interval=0.05, what='condition'):
@@ -56,27 +46,9 @@ class Proc:
             return f.read().decode('utf-8', 'replace')
 
     def stop(self, timeout=20.0):
-        """SIGINT to the group; wait until every process of the group is gone (a wrapper such as
-        rosbag exits before its recorder child), then SIGKILL the rest."""
-        try:
-            os.killpg(self.popen.pid, signal.SIGINT)
-        except ProcessLookupError:
-            pass
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            self.popen.poll()
-            try:
-                os.killpg(self.popen.pid, 0)
-            except ProcessLookupError:
-                break
-            time.sleep(0.05)
-        try:
-            os.killpg(self.popen.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        self.popen.wait(5)
+        code = stop_group(self.popen, timeout)
         self.log.close()
-        return self.popen.returncode
+        return code
 
 
 class RosEnv:

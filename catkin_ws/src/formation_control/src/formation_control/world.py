@@ -11,7 +11,7 @@ One column per robot. Each physics step (fixed ``dt`` of simulated time):
      bounds; each contact is reported once when it begins, and counted.
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
