@@ -7,6 +7,8 @@ With constant (v, w) over a step dt the unicycle moves on a circular arc:
 which equals (v / w)(sin th1 - sin th), -(v / w)(cos th1 - cos th) for w != 0 and the straight
 segment for w = 0, without the division (numerically safe near w = 0). No Euler error.
 """
+import math
+
 import numpy as np
 
 from formation_control.angles import wrap_angle
@@ -17,16 +19,17 @@ def integrate_unicycle(x, y, th, v, w, dt):
 
     Returns (x1, y1, th1) with th1 wrapped to (-pi, pi].
     """
-    x, y, th, v, w = (np.asarray(a, dtype=float) for a in (x, y, th, v, w))
-    half = 0.5 * w * dt
-    chord = v * dt * np.sinc(half / np.pi)   # np.sinc(u) = sin(pi u) / (pi u)
+    if not any(isinstance(a, np.ndarray) for a in (x, y, th, v, w)):
+        half = 0.5 * w * dt
+        chord = v * dt * (math.sin(half) / half if half else 1.0)
+        mid = th + half
+        return x + chord * math.cos(mid), y + chord * math.sin(mid), wrap_angle(th + 2.0 * half)
+    half = 0.5 * np.asarray(w, dtype=float) * dt
+    # sin(h) / h, = 1 at h = 0 (no cancellation for small h: sin is accurate there)
+    sinc = np.divide(np.sin(half), half, out=np.ones_like(half), where=half != 0.0)
+    chord = v * dt * sinc
     mid = th + half
-    x1 = x + chord * np.cos(mid)
-    y1 = y + chord * np.sin(mid)
-    th1 = wrap_angle(np.atleast_1d(th + 2.0 * half))
-    if np.ndim(x) == 0:
-        return float(x1), float(y1), float(th1[0])
-    return x1, y1, th1.reshape(np.shape(x))
+    return x + chord * np.cos(mid), y + chord * np.sin(mid), wrap_angle(th + 2.0 * half)
 
 
 def saturate_wheels(right, left, limit):

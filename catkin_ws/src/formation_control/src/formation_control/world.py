@@ -86,6 +86,7 @@ class World:
         self._contacts = set()
         self.counts = {'robot': 0, 'obstacle': 0, 'bounds': 0}
         self._obs = np.array([[o.x, o.y, o.r] for o in self.obstacles]).reshape(-1, 3)
+        self._pairs = np.triu_indices(n, 1)      # robot pairs (i < j), tested every step
 
     # -- inputs -------------------------------------------------------------------------
     def set_command(self, name, v, w):
@@ -150,13 +151,14 @@ class World:
         rr = self.profile.radius
         n = len(self.names)
         if n > 1:
-            d = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(-1))
-            ii, jj = np.nonzero(np.triu(d < 2.0 * rr, 1))
-            for i, j in zip(ii, jj):
+            pi, pj = self._pairs
+            d2 = (xy[pi, 0] - xy[pj, 0]) ** 2 + (xy[pi, 1] - xy[pj, 1]) ** 2
+            for k in np.flatnonzero(d2 < (2.0 * rr) ** 2):
+                i, j = pi[k], pj[k]
                 key = ('robot', self.names[i], self.names[j])
                 now.add(key)
                 if key not in self._contacts:
-                    events.append(ContactEvent('robot', key[1], key[2], float(d[i, j])))
+                    events.append(ContactEvent('robot', key[1], key[2], math.sqrt(d2[k])))
         if len(self._obs):
             d = np.sqrt(((xy[:, None, :] - self._obs[None, :, :2]) ** 2).sum(-1))
             ii, kk = np.nonzero(d < self._obs[None, :, 2] + rr)
