@@ -26,9 +26,9 @@ test-ros: $(STAMP)
 bench: $(STAMP)
 	$(RUN) python benchmarks/run.py
 
-# The S4 team on its circle (the leader-failure demo arrives with the role manager).
+# Thesis S4: the leader fails after one lap, robot1 takes over; the failed leader comes back.
 demo: $(STAMP)
-	$(RUN) rosrun formation_control run_scenario s4_nominal --out out/demo
+	$(RUN) rosrun formation_control run_scenario s4_leader_failure --out out/demo
 
 clean:
 	rm -rf catkin_ws/build catkin_ws/devel $(VENV) .pytest_cache

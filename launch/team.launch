@@ -14,6 +14,7 @@
   <arg name="speedup" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
   <arg name="start_paused" default="false" doc="hold simulated time at 0 until /sim/resume"/>
+  <arg name="role_manager" default="true" doc="false: static roles from the join order"/>
   <arg name="sync" default="false" doc="lockstep: time waits for the controllers' answers (reproducible runs)"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -35,6 +36,12 @@
       <param name="sim" value="$(arg sim)"/>
       <param name="localization" value="$(arg localization)"/>
       <param name="robot_launch" value="$(dirname)/robot.launch"/>
+      <param name="static_roles" value="$(eval not role_manager)"/>
+    </node>
+    <node if="$(arg role_manager)" pkg="formation_control" type="role_manager" name="role_manager"
+          output="screen" respawn="true">
+      <param name="scenario" value="$(arg scenario)"/>
+      <param name="robots" value="$(arg robots)"/>
     </node>
   </group>
 

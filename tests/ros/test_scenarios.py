@@ -84,3 +84,41 @@ def test_bad_scenario_stops_before_anything_starts(ros_env, tmp_path):
     assert 'bad_unknown_key.yaml' in res.stderr and 'colour' in res.stderr
     assert 'Fix:' in res.stderr
     assert not os.path.exists(tmp_path / 'logs')     # no master, no launch
+
+
+def roles_in_bag(path):
+    with rosbag.Bag(str(path)) as bag:
+        return [(m.header.stamp.to_sec(), m.epoch, list(m.slots), list(m.standby))
+                for _, m, _ in bag.read_messages(['/team/roles'])]
+
+
+def test_s4_leader_failure_and_recovery(ros_env, tmp_path):
+    """Thesis S4: the leader killed at t = 259 s is replaced by role 1 within 0.3 s; it comes
+    back at 400 s as a new robot on role 3; nobody comes closer than 2 Rr."""
+    res = run_scenario(ros_env, 's4_leader_failure', tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    rep = report(tmp_path)
+    tables = roles_in_bag(tmp_path / 'run.bag')
+    seq = [slots for _, _, slots, _ in tables]
+    assert seq == [['robot0', 'robot1', 'robot2', 'robot3'],
+                   ['robot1', 'robot2', 'robot3', ''],
+                   ['robot1', 'robot2', 'robot3', 'robot0']]
+    epochs = [e for _, e, _, _ in tables]
+    assert epochs == sorted(set(epochs))
+    latency = rep['detection_latency_s']['kill robot0 at 259']
+    assert latency is not None and 0.0 < latency <= 0.3
+    assert rep['min_inter_robot_distance_m'] >= 2 * 0.105
+    assert rep['contacts'] == 0
+    assert rep['reformation_time_s']['kill robot0 at 259'] is not None
+
+
+def test_role_manager_restart_changes_no_role(ros_env, tmp_path):
+    res = run_scenario(ros_env, os.path.join(DATA, 'manager_restart.yaml'), tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    tables = roles_in_bag(tmp_path / 'run.bag')
+    assert len(tables) >= 2, 'the respawned role manager published its table'
+    assert all(slots == ['robot0', 'robot1', 'robot2', 'robot3'] for _, _, slots, _ in tables)
+    epochs = [e for _, e, _, _ in tables]
+    assert epochs == sorted(epochs)
+    with open(os.path.join(str(tmp_path), 'logs', 'team.log'), errors='replace') as f:
+        assert f.read().count('role_manager: epoch') >= 2

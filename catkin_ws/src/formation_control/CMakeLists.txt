@@ -12,6 +12,7 @@ add_message_files(FILES
   Contact.msg
   SimStats.msg
   ControllerState.msg
+  Heard.msg
 )
 add_service_files(FILES
   RobotFault.srv

@@ -143,8 +143,17 @@ def reformation_time(tl, slot_err, t_event):
     return None
 
 
-def _fmt(x):
-    return None if x is None or not math.isfinite(x) else round(float(x), 6)
+def detection_latency(run, robot, t_event):
+    """Seconds from robot's last heartbeat at or before t_event to the first role table (by its
+    stamp) without it (INTERFACE.md); None if no such table was published."""
+    beats = [t for t, r, _, _, _ in run.heartbeats if r == robot and t <= t_event + 1e-6]
+    if not beats:
+        return None
+    last = max(beats)
+    for t, _, slots, standby in sorted(run.roles):
+        if t >= last and robot not in slots and robot not in standby:
+            return t - last
+    return None
 
 
 def evaluate(expect, tl, slot_err, track_err, min_dist, clearance, n_contacts):

@@ -63,7 +63,8 @@ def load_run(bag_path, robots):
             elif len(parts) == 3 and parts[1:] == ['controller', 'state'] and parts[0] in st:
                 st[parts[0]].append(msg)
             elif topic == '/team/roles':
-                run.roles.append((stamp.to_sec(), msg.epoch, tuple(msg.slots), tuple(msg.standby)))
+                run.roles.append((msg.header.stamp.to_sec(), msg.epoch, tuple(msg.slots),
+                                  tuple(msg.standby)))
             elif topic == '/sim/contacts':
                 run.contacts.append((stamp.to_sec(), msg.kind, msg.a, msg.b, msg.distance))
             elif topic == '/team/heartbeat':

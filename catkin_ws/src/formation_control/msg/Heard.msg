@@ -1,0 +1,7 @@
+# Published on /team/role_manager/heard by the role manager: the newest heartbeat stamp it has
+# processed from each robot. In lockstep the simulator waits for it, so that a role manager that
+# reads heartbeats late (a loaded machine running faster than real time) never sees a live
+# robot as failed.
+std_msgs/Header header
+string[] robots
+float64[] stamps
