@@ -122,3 +122,15 @@ def test_role_manager_restart_changes_no_role(ros_env, tmp_path):
     assert epochs == sorted(epochs)
     with open(os.path.join(str(tmp_path), 'logs', 'team.log'), errors='replace') as f:
         assert f.read().count('role_manager: epoch') >= 2
+
+
+def test_s3_4_periodic_leader_switch(ros_env, tmp_path):
+    """S3-4: every 60 s role 1 takes the lead and the former leader goes last; the formation
+    re-forms after each switch and nobody comes closer than 2 Rr."""
+    res = run_scenario(ros_env, 's3_4', tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    tables = [t for t in roles_in_bag(tmp_path / 'run.bag') if t[0] < 179.0]   # (180 = end)
+    assert [slots[0] for _, _, slots, _ in tables] == ['robot0', 'robot1', 'robot2']
+    assert [round(t) for t, _, _, _ in tables] == [0, 60, 120]
+    assert all(t[3] == [] for t in tables)
+    assert report(tmp_path)['min_inter_robot_distance_m'] >= 0.21

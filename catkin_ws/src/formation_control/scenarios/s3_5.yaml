@@ -1,0 +1,17 @@
+# KNOWN TO FAIL (issue 4, open): robots touch while they move up a role during the switches
+# (3 contacts, min distance 0.143 m < 2 Rr): the adjacent slots are only 0.31 m apart.
+# S3-5: 4 robots on the line of eq. 3.21 with T = 160 s (alpha = 4.14 pi / 160, i.e. 0.115 m/s
+# along 45 deg), periodic switch every 40 s: each robot leads 40 s.
+name: s3_5
+robots: [robot0, robot1, robot2, robot3]
+profile: generic
+formation: arc_s3_5
+trajectory: {type: line, start: [1, 1], heading_deg: 45, speed: 0.11495}
+mode: {rotate: {period: 40}}
+expect:
+  - {t: 20, roles: [robot0, robot1, robot2, robot3]}
+  - {t: 60, roles: [robot1, robot2, robot3, robot0]}
+  - {t: 100, roles: [robot2, robot3, robot0, robot1]}
+  - {t: 140, roles: [robot3, robot0, robot1, robot2]}
+  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
+duration: 160
