@@ -12,13 +12,11 @@ Rows:
   S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible).
 """
 import json
-import math
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import rosbag
 
-from harness import ROOT, leftover_processes
+from harness import ROOT
 
 DATA = os.path.join(ROOT, 'tests', 'data')
 

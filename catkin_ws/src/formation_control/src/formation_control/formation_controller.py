@@ -13,7 +13,6 @@ Per tick (a new pose at time t):
 Then the limit-cycle avoider (Algorithm 2) decides between its orbit command and the tracking
 controller (eq. 3.12); the command is saturated at the profile's wheel limit keeping curvature.
 """
-import math
 from dataclasses import dataclass
 from typing import Optional
 

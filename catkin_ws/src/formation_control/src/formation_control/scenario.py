@@ -205,7 +205,7 @@ def _parse_events(source, events, robots):
     return sorted(out, key=lambda ev: ev.t)
 
 
-def _parse_expect(source, expect, robots, n_roles):
+def _parse_expect(source, expect, robots):
     for k, x in enumerate(expect or []):
         key = 'expect[%d]' % k
         _check_keys(source, key, x, EXPECT_KEYS)
@@ -283,7 +283,7 @@ def parse(data, source='<string>'):
         trajectory=dict(traj), mode=mode, rotate_period=period, localization=loc,
         initial_poses=poses, obstacles=obstacles,
         events=_parse_events(source, data.get('events'), robots),
-        expect=_parse_expect(source, data.get('expect'), robots, 1 + len(slots)),
+        expect=_parse_expect(source, data.get('expect'), robots),
         duration=_number(source, 'duration', data['duration'], positive=True),
         controller=dict(data.get('controller') or {}), sim=dict(data.get('sim') or {}),
         role_manager=dict(data.get('role_manager') or {}), seed=int(data.get('seed', 0)),
