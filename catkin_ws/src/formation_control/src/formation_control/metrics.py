@@ -23,7 +23,12 @@ class Timeline:
     def __init__(self, run, robots, n_roles):
         self.robots = list(robots)
         ref = max(robots, key=lambda r: len(run.ground_truth[r].t))
-        self.t = run.ground_truth[ref].t
+        # Only where every robot's ground truth was recorded: rosbag may lose the last messages
+        # of some topics when it is stopped, and a held last position would look like an error.
+        tracks = [run.ground_truth[r].t for r in robots if len(run.ground_truth[r].t)]
+        t0, t1 = max(t[0] for t in tracks), min(t[-1] for t in tracks)
+        t = run.ground_truth[ref].t
+        self.t = t[(t >= t0) & (t <= t1)]
         n, k = len(self.t), len(robots)
         self.x, self.y, self.th = np.zeros((k, n)), np.zeros((k, n)), np.zeros((k, n))
         for i, r in enumerate(robots):
