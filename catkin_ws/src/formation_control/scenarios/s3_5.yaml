@@ -1,7 +1,7 @@
-# KNOWN TO FAIL (issue 4, open): robots touch while they move up a role during the switches
-# (3 contacts, min distance 0.143 m < 2 Rr): the adjacent slots are only 0.31 m apart.
 # S3-5: 4 robots on the line of eq. 3.21 with T = 160 s (alpha = 4.14 pi / 160, i.e. 0.115 m/s
-# along 45 deg), periodic switch every 40 s: each robot leads 40 s.
+# along 45 deg), periodic switch every 40 s: each robot leads 40 s. Adjacent slots are only
+# 0.31 m apart (2 Rr = 0.21 m): the contact guard (safety.py) keeps the robots moving up a role
+# from touching (without it: 3 contacts, min distance 0.143 m).
 name: s3_5
 robots: [robot0, robot1, robot2, robot3]
 profile: generic

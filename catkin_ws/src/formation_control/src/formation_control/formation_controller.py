@@ -11,13 +11,15 @@ Per tick (a new pose at time t):
 * no role, no leader state, or a stopped reference: hold still (zero command): the tracking
   law needs persistent excitation (thesis_model.md section 2).
 Then the limit-cycle avoider (Algorithm 2) decides between its orbit command and the tracking
-controller (eq. 3.12); the command is saturated at the profile's wheel limit keeping curvature.
+controller (eq. 3.12); the command is saturated at the profile's wheel limit keeping curvature,
+and the contact guard (``safety``, not in the thesis) bounds the speed of closing on any disc.
 """
 from dataclasses import dataclass
 from typing import Optional
 
 from formation_control.limit_cycle import LimitCycleAvoider
 from formation_control.posture import LeaderState, LeaderStateFilter, desired_posture, unicycle_step
+from formation_control.safety import BRAKE_GAIN, STOP_GAP, guard
 from formation_control.tracking import TrackingController, tracking_errors
 
 # Thesis gains per profile: simulations eps 0.9, b 2, k 1.8; experiments eps 0.9, b 10, k 2.2.
@@ -35,6 +37,7 @@ class Output:
     errors: tuple = (0.0, 0.0, 0.0)
     obstacle: str = ''
     cycle: Optional[object] = None    # limit_cycle.Cycle
+    braking: str = ''                 # the disc the contact guard braked for
 
 
 class FormationController:
@@ -65,6 +68,8 @@ class FormationController:
             over['eps_c'] = 0.25 * over['delta']
         self.avoider = LimitCycleAvoider.for_profile(profile, **over)
         self.filter = LeaderStateFilter()
+        self.stop_gap = float(g.get('stop_gap', STOP_GAP))
+        self.brake_gain = float(g.get('brake_gain', BRAKE_GAIN))
 
     def desired(self, t, role, leader: Optional[LeaderState], leader_t=None):
         """The desired posture (a Reference) for ``role`` at t, or None to wait."""
@@ -92,13 +97,16 @@ class FormationController:
         errors = tracking_errors(pose, ref.pose)
         decision = self.avoider.step(pose, obstacles, ref)
         if decision.cmd is not None:
-            v, w = self.profile.saturate(*decision.cmd)
-            return Output(v, w, 'avoiding', ref, errors, decision.obstacle, decision.cycle)
-        if self.tracker.is_stopped(ref):
+            out = Output(*decision.cmd, 'avoiding', ref, errors, decision.obstacle, decision.cycle)
+        elif self.tracker.is_stopped(ref):
             return Output(0.0, 0.0, 'holding', ref, errors)
-        v, w, errors = self.tracker.step(pose, ref)
-        v, w = self.profile.saturate(v, w)
-        return Output(v, w, 'tracking', ref, errors)
+        else:
+            v, w, errors = self.tracker.step(pose, ref)
+            out = Output(v, w, 'tracking', ref, errors)
+        out.v, out.w = self.profile.saturate(out.v, out.w)
+        out.v, out.braking = guard(pose, out.v, obstacles, self.profile.radius, self.stop_gap,
+                                   self.brake_gain)
+        return out
 
     def leader_state(self, t, pose, v_cmd, w_cmd):
         """The leader's filtered state for ``/team/leader_state`` (thesis Fig. 4.15 remedy)."""

@@ -187,6 +187,12 @@ def evaluate(expect, tl, slot_err, track_err, min_dist, clearance, n_contacts):
                             'max tracking error%s in [%s, %s]: %.4f m (limit %g m)'
                             % (' of ' + x['robot'] if 'robot' in x else '', x.get('after'),
                                x.get('until'), e, x['max_tracking_error'])))
+        if 'reformed_within' in x:
+            r = reformation_time(tl, slot_err, x['after'])
+            results.append((r is not None and r <= x['reformed_within'],
+                            're-formed %s after t=%g (limit %g s)' % (
+                                'never' if r is None else '%.2f s' % r, x['after'],
+                                x['reformed_within'])))
         a = x.get('always') or {}
         if 'min_distance' in a:
             d = float(np.min(min_dist))

@@ -24,14 +24,14 @@ TOP_KEYS = {'name', 'description', 'robots', 'profile', 'formation', 'trajectory
             'controller', 'sim', 'role_manager', 'seed'}
 REQUIRED = ('name', 'robots', 'trajectory', 'duration')
 CONTROLLER_KEYS = {'eps', 'b', 'k', 'delta', 'eps_c', 'hysteresis', 'v_avoid', 'pose_timeout',
-                   'heartbeat_rate', 'literal_avoidance'}
+                   'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain'}
 SIM_KEYS = {'speedup', 'clock_period', 'physics_rate', 'pose_rate', 'ground_truth_rate',
             'cmd_timeout', 'watchdog', 'pose_noise_xy', 'pose_noise_theta_deg', 'pose_latency',
             'pose_dropout', 'wheel_bias_std', 'wheel_factor_std', 'accel_limit', 'bounds'}
 ROLE_MANAGER_KEYS = {'failure_timeout'}
 EVENT_KINDS = {'kill', 'launch', 'kill_node', 'freeze', 'drop_localization'}
 EXPECT_KEYS = {'t', 'roles', 'after', 'until', 'max_slot_error', 'max_tracking_error',
-               'robot', 'always'}
+               'robot', 'always', 'reformed_within'}
 ALWAYS_KEYS = {'min_distance', 'min_obstacle_clearance', 'max_contacts'}
 SLOT_MARGIN = 0.05   # [m] slots must be at least 2 Rr + this apart
 
@@ -220,9 +220,13 @@ def _parse_expect(source, expect, robots):
             _check_keys(source, key + '.always', x['always'], ALWAYS_KEYS)
         if 'robot' in x and x['robot'] not in robots:
             _fail(source, key + '.robot', 'unknown robot %r' % x['robot'], 'use one of %s' % robots)
-        if not ({'roles', 'always', 'max_slot_error', 'max_tracking_error'} & set(x)):
-            _fail(source, key, 'nothing to check', 'add roles, always, max_slot_error or '
-                  'max_tracking_error')
+        if 'reformed_within' in x and 'after' not in x:
+            _fail(source, key, 'reformed_within needs after (the event time)',
+                  'e.g. {after: 259, reformed_within: 15}')
+        if not ({'roles', 'always', 'max_slot_error', 'max_tracking_error',
+                 'reformed_within'} & set(x)):
+            _fail(source, key, 'nothing to check', 'add roles, always, max_slot_error, '
+                  'max_tracking_error or reformed_within')
     return list(expect or [])
 
 

@@ -1,0 +1,28 @@
+# S4, thesis section 4.3: roles 2, 1 and 0 fail in turn (robot2 at t = 259 s, robot1 at
+# 300 s (chosen), robot0 at 340 s (chosen)): robot3 moves up 3 -> 2 -> 1 -> 0 and ends alone,
+# leading on the reference past the three failed robots.
+name: s4_fail_2_1_0
+robots: [robot0, robot1, robot2, robot3]
+profile: generic
+formation: rhombus
+trajectory: {type: circle, center: [0, 0], radius: 4.0, period: 180}
+mode: failover
+# (chosen) eps 0.5, b 60, v_avoid 0.3 m/s: with the thesis's simulation gains (eps 0.9, b 2)
+# the team re-forms 24 s after the leader's failure (goal 15 s). The robots moving up a role
+# catch up 1 m at the 0.30 m/s wheel limit; a stiff lateral gain (k2 = b vd) and a softer
+# longitudinal one (k1 = 2 eps sqrt(wd^2 + b vd^2)) bring them onto their new slots sooner.
+controller: {eps: 0.5, b: 60, v_avoid: 0.3}
+events:
+  - {t: 259, kill: robot2}
+  - {t: 300, kill: robot1}
+  - {t: 340, kill: robot0}
+expect:
+  - {t: 258, roles: [robot0, robot1, robot2, robot3]}
+  - {t: 260, roles: [robot0, robot1, robot3, ""]}
+  - {t: 301, roles: [robot0, robot3, "", ""]}
+  - {t: 341, roles: [robot3, "", "", ""]}
+  - {after: 259, reformed_within: 15}
+  - {after: 300, reformed_within: 15}
+  - {after: 360, until: 380, robot: robot3, max_tracking_error: 0.05}
+  - {always: {min_distance: 0.25, max_contacts: 0}}
+duration: 380
