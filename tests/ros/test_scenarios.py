@@ -134,3 +134,80 @@ def test_s3_4_periodic_leader_switch(ros_env, tmp_path):
     assert [round(t) for t, _, _, _ in tables] == [0, 60, 120]
     assert all(t[3] == [] for t in tables)
     assert report(tmp_path)['min_inter_robot_distance_m'] >= 0.21
+
+
+S4_FAILURES = {
+    # scenario: the role tables in order (thesis section 4.3, thesis_model.md section 5)
+    's4_fail_role1': [['robot0', 'robot1', 'robot2', 'robot3'],
+                      ['robot0', 'robot2', 'robot3', '']],
+    's4_fail_role2': [['robot0', 'robot1', 'robot2', 'robot3'],
+                      ['robot0', 'robot1', 'robot3', '']],
+    's4_fail_role3': [['robot0', 'robot1', 'robot2', 'robot3'],
+                      ['robot0', 'robot1', 'robot2', '']],
+    's4_fail_2_1_0': [['robot0', 'robot1', 'robot2', 'robot3'],
+                      ['robot0', 'robot1', 'robot3', ''],
+                      ['robot0', 'robot3', '', ''],
+                      ['robot3', '', '', '']],
+}
+
+
+@pytest.mark.parametrize('name', sorted(S4_FAILURES))
+def test_s4_failure_cases(ros_env, tmp_path, name):
+    """Each failure case of the thesis's section 4.3: the role-table sequence, detection within
+    0.3 s, the remaining followers re-formed within 15 s, nobody closer than 2 Rr."""
+    res = run_scenario(ros_env, name, tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    tables = roles_in_bag(tmp_path / 'run.bag')
+    assert [slots for _, _, slots, _ in tables] == S4_FAILURES[name]
+    rep = report(tmp_path)
+    for event, latency in rep['detection_latency_s'].items():
+        assert latency is not None and 0.0 < latency <= 0.3, event
+    for event, t in rep['reformation_time_s'].items():
+        if not event.endswith('at 340'):          # (s4_fail_2_1_0: robot3 is alone then)
+            assert t is not None and t <= 15.0, (event, t)
+    assert rep['min_inter_robot_distance_m'] >= 2 * 0.105
+    assert rep['contacts'] == 0 and rep['role_conflicts'] == []
+
+
+@pytest.mark.parametrize('name,switch_times', [('s3_5', [0, 40, 80, 120]),
+                                               ('e3_2', [0, 180, 360, 540])])
+def test_periodic_switches_s3_5_and_e3_2(ros_env, tmp_path, name, switch_times):
+    """S3-5 (4 robots, a line, every 40 s) and E3-2 (4 e-puck2, every lap): every robot leads
+    in turn and nobody touches (the contact guard, safety.py, keeps the tight slots apart)."""
+    res = run_scenario(ros_env, name, tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    scn_end = report(tmp_path)['duration_s']
+    tables = [t for t in roles_in_bag(tmp_path / 'run.bag') if t[0] < scn_end - 1.0]
+    assert [slots[0] for _, _, slots, _ in tables] == ['robot0', 'robot1', 'robot2', 'robot3']
+    assert [round(t) for t, _, _, _ in tables] == switch_times
+    rep = report(tmp_path)
+    radius = 0.105 if name == 's3_5' else 0.035
+    assert rep['min_inter_robot_distance_m'] >= 2 * radius
+    assert rep['contacts'] == 0 and rep['role_conflicts'] == []
+
+
+def test_standby_robot_steps_in(ros_env, tmp_path):
+    res = run_scenario(ros_env, os.path.join(DATA, 'standby.yaml'), tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    tables = roles_in_bag(tmp_path / 'run.bag')
+    assert [(slots, standby) for _, _, slots, standby in tables] == [
+        (['robot0', 'robot1', 'robot2', 'robot3'], ['robot4']),
+        (['robot0', 'robot2', 'robot3', 'robot4'], [])]
+    rep = report(tmp_path)
+    assert rep['contacts'] == 0 and rep['min_inter_robot_distance_m'] >= 0.21
+
+
+def test_seeded_soak_10_minutes(ros_env, tmp_path):
+    """Random failures and recoveries every 20-60 s for 600 s of simulated time (seed 7):
+    no contact, never closer than 2 Rr, no role conflict, re-formed after every event."""
+    soak = tmp_path / 'soak.yaml'
+    subprocess.run(['rosrun', 'formation_control', 'make_soak', '--seed', '7', '--duration',
+                    '600', '--out', str(soak)], env=ros_env.env, check=True, timeout=60)
+    res = run_scenario(ros_env, str(soak), tmp_path, timeout=1500)
+    assert res.returncode == 0, res.stdout + res.stderr
+    rep = report(tmp_path)
+    kinds = [k.split()[0] for k in rep['reformation_time_s']]
+    assert kinds.count('kill') >= 3 and kinds.count('launch') >= 2
+    assert all(t is not None for t in rep['reformation_time_s'].values())
+    assert rep['contacts'] == 0 and rep['role_conflicts'] == []
+    assert rep['min_inter_robot_distance_m'] >= 0.21

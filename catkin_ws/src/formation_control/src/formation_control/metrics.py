@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-STALE = 0.5          # [s] a robot whose last state is older has no role
+STALE = 0.5          # [s] at most: a robot whose last state is older has no role
 REFORM_TOL = 0.05    # [m]
 REFORM_HOLD = 5.0    # [s]
 
@@ -45,7 +45,10 @@ class Timeline:
             if len(s.t) == 0:
                 continue
             j = np.searchsorted(s.t, self.t, side='right') - 1
-            ok = (j >= 0) & (self.t - s.t[np.clip(j, 0, None)] <= STALE)
+            # a role lasts while the robot reports: three of its report periods (a killed robot
+            # stands still at once, and must not count as a follower falling behind)
+            stale = min(STALE, 3.0 * float(np.median(np.diff(s.t)))) if len(s.t) > 2 else STALE
+            ok = (j >= 0) & (self.t - s.t[np.clip(j, 0, None)] <= stale)
             self.role[i] = np.where(ok, s.role[np.clip(j, 0, None)], -1)
         self.n_roles = n_roles
 
