@@ -5,22 +5,25 @@
 * leader tracking error: distance from the leader's ground truth to the reference position;
 * min distance: between robot centres, failed robots included;
 * re-formed: every follower within 5 cm of its slot for 5 s.
-Roles over time come from the controllers' own reports (ControllerState: the role each robot
-acted on); a robot whose reports stop (killed) has no role from then on.
+Roles over time come from the robots' heartbeats and controller states (the role each robot
+acted on, INTERFACE.md); a robot whose reports stop (killed) has no role from then on.
 """
 import math
 
 import numpy as np
 
-STALE = 0.5          # [s] at most: a robot whose last state is older has no role
+STALE = 0.5          # [s] a robot whose last report is older has no role
 REFORM_TOL = 0.05    # [m]
 REFORM_HOLD = 5.0    # [s]
 
 
 class Timeline:
-    """Ground truth of every robot on one time grid, and each robot's role at each instant."""
+    """Ground truth of every robot on one time grid, and each robot's role at each instant.
 
-    def __init__(self, run, robots, n_roles):
+    ``down``: (robot, t0, t1) intervals in which the robot's controller was not running (from
+    the scenario's kill and launch events, ``down_intervals``)."""
+
+    def __init__(self, run, robots, n_roles, down=()):
         self.robots = list(robots)
         ref = max(robots, key=lambda r: len(run.ground_truth[r].t))
         # Only where every robot's ground truth was recorded: rosbag may lose the last messages
@@ -40,16 +43,28 @@ class Timeline:
             self.y[i] = np.interp(self.t, g.t, g.y)
             self.th[i] = np.interp(self.t, g.t, np.unwrap(g.theta))
         self.role = np.full((k, n), -1, dtype=int)
-        for i, r in enumerate(robots):
+        # Heartbeats and ControllerState both carry the role acted on; merged, because rosbag
+        # record drops messages of a busy topic when it falls behind (its subscriber queue
+        # holds 100: /team/heartbeat, with every robot on it, loses bursts of ~2 s at 6x).
+        beats = {r: [] for r in robots}
+        for t, r, role, _, _ in run.heartbeats:
+            if r in beats:
+                beats[r].append((t, role))
+        for r in robots:
             s = run.states[r]
-            if len(s.t) == 0:
+            beats[r].extend(zip(s.t, s.role))
+        for i, r in enumerate(robots):
+            if len(beats[r]) == 0:
                 continue
-            j = np.searchsorted(s.t, self.t, side='right') - 1
-            # a role lasts while the robot reports: three of its report periods (a killed robot
-            # stands still at once, and must not count as a follower falling behind)
-            stale = min(STALE, 3.0 * float(np.median(np.diff(s.t)))) if len(s.t) > 2 else STALE
-            ok = (j >= 0) & (self.t - s.t[np.clip(j, 0, None)] <= stale)
-            self.role[i] = np.where(ok, s.role[np.clip(j, 0, None)], -1)
+            bt, role = np.array(sorted(beats[r])).T
+            j = np.searchsorted(bt, self.t, side='right') - 1
+            ok = (j >= 0) & (self.t - bt[np.clip(j, 0, None)] <= STALE)
+            self.role[i] = np.where(ok, role[np.clip(j, 0, None)], -1)
+        # A killed robot stands still at once: from its kill it has no role (it must not count
+        # as a follower falling behind while its last reports are still fresh).
+        for r, t0, t1 in down:
+            if r in self.robots:
+                self.role[self.robots.index(r), (self.t >= t0) & (self.t < t1)] = -1
         self.n_roles = n_roles
 
     def window(self, after=None, until=None):
@@ -69,6 +84,16 @@ class Timeline:
             if 0 <= role < self.n_roles:
                 slots[role] = r if not slots[role] else slots[role] + '+' + r   # '+': conflict
         return slots
+
+
+def down_intervals(events):
+    """(robot, t_kill, t_next_launch or inf) for each ``kill`` event (scenario.Event list)."""
+    out = []
+    for k, e in enumerate(events):
+        if e.kind == 'kill':
+            back = [x.t for x in events[k + 1:] if x.kind == 'launch' and x.target == e.target]
+            out.append((e.target, e.t, back[0] if back else math.inf))
+    return out
 
 
 def slot_errors(tl, slots):
@@ -153,8 +178,11 @@ def reformation_time(tl, slot_err, t_event):
 
 def detection_latency(run, robot, t_event):
     """Seconds from robot's last heartbeat at or before t_event to the first role table (by its
-    stamp) without it (INTERFACE.md); None if no such table was published."""
+    stamp) without it (INTERFACE.md); None if no such table was published. The robot's
+    ControllerState, sent with each heartbeat, stands in for a heartbeat the bag lost."""
     beats = [t for t, r, _, _, _ in run.heartbeats if r == robot and t <= t_event + 1e-6]
+    if robot in run.states:
+        beats += [t for t in run.states[robot].t if t <= t_event + 1e-6]
     if not beats:
         return None
     last = max(beats)
