@@ -7,12 +7,20 @@
   <arg name="scenario" default="$(find formation_control)/scenarios/s4_nominal.yaml"/>
   <arg name="robots" default="0" doc="robot count override (0 = the scenario's robots)"/>
   <arg name="static_roles" default="false" doc="true without a role manager: join-order roles"/>
+  <arg name="roster" default="" doc="roster file: the team's robots (see team.launch)"/>
+  <arg name="formations" default="" doc="formations file (default config/formations.yaml)"/>
+  <arg name="formation" default="" doc="a formation name from it, instead of the scenario's"/>
+  <arg name="machine" default="" doc="a roslaunch machine declared by the includer (roster)"/>
   <param name="/use_sim_time" value="true"/>
   <group ns="$(arg robot)">
-    <node pkg="formation_control" type="controller" name="controller" output="log">
+    <node pkg="formation_control" type="controller" name="controller" output="log"
+          machine="$(arg machine)">
       <param name="robot" value="$(arg robot)"/>
       <param name="scenario" value="$(arg scenario)"/>
       <param name="robots" value="$(arg robots)"/>
+      <param name="roster" value="$(arg roster)"/>
+      <param name="formations" value="$(arg formations)"/>
+      <param name="formation" value="$(arg formation)"/>
       <param name="static_roles" value="$(arg static_roles)"/>
     </node>
   </group>

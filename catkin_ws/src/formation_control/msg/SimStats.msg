@@ -13,5 +13,8 @@ float64 speedup
 uint32 robot_contacts
 uint32 obstacle_contacts
 uint32 bounds_exits
+# Smallest distance between two robots' centres over every physics step so far [m]
+# (inf with one robot): exact, unlike one computed from a recording.
+float64 min_robot_distance
 # Robots simulated.
 string[] robots

@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-STALE = 0.5          # [s] a robot whose last report is older has no role
+STALE = 3.0          # [s] a robot whose last report is older has no role (kills end a role at
+                     # once, see Timeline; rosbag may lose ~2 s of reports on a loaded machine)
 REFORM_TOL = 0.05    # [m]
 REFORM_HOLD = 5.0    # [s]
 
@@ -192,8 +193,9 @@ def detection_latency(run, robot, t_event):
     return None
 
 
-def evaluate(expect, tl, slot_err, track_err, min_dist, clearance, n_contacts):
-    """Check the scenario's ``expect`` entries; returns a list of (ok, text)."""
+def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contacts):
+    """Check the scenario's ``expect`` entries; returns a list of (ok, text).
+    ``min_distance``: the run's smallest centre distance between two robots [m]."""
     results = []
     for x in expect:
         if 'roles' in x:
@@ -226,7 +228,7 @@ def evaluate(expect, tl, slot_err, track_err, min_dist, clearance, n_contacts):
                                 x['reformed_within'])))
         a = x.get('always') or {}
         if 'min_distance' in a:
-            d = float(np.min(min_dist))
+            d = float(min_distance)
             results.append((d >= a['min_distance'], 'min inter-robot distance %.4f m (limit %g m)'
                             % (d, a['min_distance'])))
         if 'min_obstacle_clearance' in a:

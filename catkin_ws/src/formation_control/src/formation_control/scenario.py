@@ -126,27 +126,45 @@ def _number(source, key, value, positive=False):
 
 
 def load_formations(path=FORMATIONS_FILE):
-    with open(path) as f:
-        return yaml.safe_load(f) or {}
+    """A formations file: {name: {slots: [{l, phi_deg}, ...]}} (checked when a name is used)."""
+    try:
+        with open(path) as f:
+            data = yaml.safe_load(f) or {}
+    except OSError as e:
+        raise ScenarioError('%s: cannot read the formations file: %s. Fix: give an existing '
+                            'file' % (path, e.strerror)) from None
+    except yaml.YAMLError as e:
+        raise ScenarioError('%s: not valid YAML: %s' % (path, e)) from None
+    if not isinstance(data, dict):
+        _fail(path, '', 'expected a mapping of formation names', 'write name: {slots: [...]}')
+    return data
 
 
-def _parse_slots(source, formation, profile):
+def _parse_slots(source, formation, profile, formations_file=None):
+    key = 'formation'
     if isinstance(formation, str):
-        named = load_formations()
+        formations_file = formations_file or FORMATIONS_FILE
+        named = load_formations(formations_file)
         if formation not in named:
             _fail(source, 'formation', 'unknown formation %r' % formation,
-                  'use one of %s (config/formations.yaml) or give {slots: [...]}' % sorted(named))
-        formation = named[formation]
-    _check_keys(source, 'formation', formation, {'slots'})
+                  'use one of %s (%s) or give {slots: [...]}' % (sorted(named), formations_file))
+        source, key, formation = formations_file, formation, named[formation]
+    _check_keys(source, key, formation, {'slots'})
+    if 'slots' not in formation:
+        _fail(source, key, 'missing field slots', 'give slots: [{l: 1.0, phi_deg: 135}, ...] '
+              '(an empty list for a robot alone)')
+    if not isinstance(formation['slots'], list):
+        _fail(source, key + '.slots', 'expected a list, got %r' % (formation['slots'],),
+              'give slots: [{l: 1.0, phi_deg: 135}, ...]')
     slots = []
-    for k, s in enumerate(formation.get('slots') or []):
-        key = 'formation.slots[%d]' % k
-        _check_keys(source, key, s, {'l', 'phi_deg'})
+    for k, s in enumerate(formation['slots']):
+        skey = '%s.slots[%d]' % (key, k)
+        _check_keys(source, skey, s, {'l', 'phi_deg'})
         for req in ('l', 'phi_deg'):
             if req not in s:
-                _fail(source, key, 'missing field %r' % req, 'give both l [m] and phi_deg [deg]')
-        slots.append(Slot(_number(source, key + '.l', s['l'], positive=True),
-                          math.radians(_number(source, key + '.phi_deg', s['phi_deg']))))
+                _fail(source, skey, 'missing field %r' % req, 'give both l [m] and phi_deg [deg]')
+        slots.append(Slot(_number(source, skey + '.l', s['l'], positive=True),
+                          math.radians(_number(source, skey + '.phi_deg', s['phi_deg']))))
     # Slots (and the leader at the origin) must leave room for the robots' bodies.
     pts = [(0.0, 0.0)] + [(s.l * math.cos(s.phi), s.l * math.sin(s.phi)) for s in slots]
     need = 2.0 * profile.radius + SLOT_MARGIN
@@ -154,7 +172,7 @@ def _parse_slots(source, formation, profile):
         for j in range(i + 1, len(pts)):
             d = math.dist(pts[i], pts[j])
             if d < need:
-                _fail(source, 'formation.slots', 'roles %d and %d are %.3f m apart, closer than '
+                _fail(source, key + '.slots', 'roles %d and %d are %.3f m apart, closer than '
                       '2 Rr + %.2f = %.3f m for profile %s' % (i, j, d, SLOT_MARGIN, need,
                                                              profile.name),
                       'move the slots apart (larger l or bearings further apart)')
@@ -230,8 +248,9 @@ def _parse_expect(source, expect, robots):
     return list(expect or [])
 
 
-def parse(data, source='<string>'):
-    """Validate a scenario mapping and return a ``Scenario``."""
+def parse(data, source='<string>', formations_file=None):
+    """Validate a scenario mapping and return a ``Scenario`` (named formations from
+    ``formations_file``, default config/formations.yaml)."""
     _check_keys(source, '', data, TOP_KEYS)
     for req in REQUIRED:
         if req not in data:
@@ -250,7 +269,7 @@ def parse(data, source='<string>'):
         profile = get_profile(profile_name)
     except ValueError as e:
         _fail(source, 'profile', str(e), 'use generic or epuck2')
-    slots = _parse_slots(source, data.get('formation', 'rhombus'), profile)
+    slots = _parse_slots(source, data.get('formation', 'rhombus'), profile, formations_file)
     traj = data['trajectory']
     try:
         from formation_control.trajectories import make_trajectory
@@ -306,24 +325,60 @@ def resolve(path):
                                         if f.endswith('.yaml'))))
 
 
-def load(path):
-    """Load and validate a scenario file (path, or name of a packaged scenario)."""
+def load(path, formations_file=None, formation=None):
+    """Load and validate a scenario file (path, or name of a packaged scenario); ``formation``
+    (a name in the formations file) replaces the file's."""
     path = resolve(path)
     with open(path) as f:
         try:
             data = yaml.safe_load(f)
         except yaml.YAMLError as e:
             raise ScenarioError('%s: not valid YAML: %s' % (path, e)) from None
-    return parse(data, source=path)
+    if formation and isinstance(data, dict):
+        data = dict(data, formation=formation)
+    return parse(data, source=path, formations_file=formations_file)
+
+
+def with_robots(scn, names):
+    """The scenario played by robots ``names`` (join order) instead of its own: a roster, or
+    the ``robots:=N`` quick start. Its events and expectations, written for its own robots,
+    are dropped (kill_node events stay)."""
+    scn.robots = list(names)
+    scn.initial_poses = {r: p for r, p in scn.initial_poses.items() if r in scn.robots}
+    scn.events = [e for e in scn.events if e.kind == 'kill_node']
+    scn.expect = []
+    return scn
 
 
 def with_robot_count(scn, n):
     """The scenario with robots robot0..robot<n-1> (the ``robots:=N`` quick start)."""
     if n < 1:
         raise ScenarioError('robots:=%d: need at least one robot' % n)
-    names = ['robot%d' % i for i in range(n)]
-    scn.robots = names
-    scn.initial_poses = {r: p for r, p in scn.initial_poses.items() if r in names}
-    scn.events = [e for e in scn.events if e.kind == 'kill_node']
-    scn.expect = []
-    return scn
+    return with_robots(scn, ['robot%d' % i for i in range(n)])
+
+
+def load_team(scenario=DEFAULT_SCENARIO, robots=0, roster=None, formations=None, formation=None):
+    """What team.launch runs: the scenario, played by the roster's robots (``roster`` file) or
+    by robot0..N-1 (``robots`` = N > 0), with ``formation`` from ``formations``.
+    Returns (Scenario, roster.Roster or None)."""
+    from formation_control.roster import load_roster
+    scn = load(scenario or DEFAULT_SCENARIO, formations or None, formation or None)
+    team = load_roster(roster) if roster else None
+    n = int(robots or 0)
+    if team is not None and n > 0:
+        raise ScenarioError('robots:=%d and roster:=%s: both name the robots. Fix: give one of '
+                            'them' % (n, roster))
+    if team is not None:
+        scn = with_robots(scn, team.names)
+    elif n > 0:
+        scn = with_robot_count(scn, n)
+    return scn, team
+
+
+TEAM_PARAMS = ('scenario', 'robots', 'roster', 'formations', 'formation')
+
+
+def team_from_params(get_param):
+    """``load_team`` from a node's private parameters ~scenario, ~robots, ~roster, ~formations,
+    ~formation (``get_param`` = rospy.get_param)."""
+    return load_team(**{k: get_param('~' + k, None) for k in TEAM_PARAMS})

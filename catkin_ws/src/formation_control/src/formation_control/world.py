@@ -85,6 +85,7 @@ class World:
         self._bias = self._rng.normal(0.0, noise.bias_std, (n, 2)) if noise.bias_std else None
         self._contacts = set()
         self.counts = {'robot': 0, 'obstacle': 0, 'bounds': 0}
+        self.min_robot_distance = math.inf    # [m] between centres, over every step so far
         self._obs = np.array([[o.x, o.y, o.r] for o in self.obstacles]).reshape(-1, 3)
         self._pairs = np.triu_indices(n, 1)      # robot pairs (i < j), tested every step
 
@@ -153,6 +154,7 @@ class World:
         if n > 1:
             pi, pj = self._pairs
             d2 = (xy[pi, 0] - xy[pj, 0]) ** 2 + (xy[pi, 1] - xy[pj, 1]) ** 2
+            self.min_robot_distance = min(self.min_robot_distance, math.sqrt(d2.min()))
             for k in np.flatnonzero(d2 < (2.0 * rr) ** 2):
                 i, j = pi[k], pj[k]
                 key = ('robot', self.names[i], self.names[j])
