@@ -6,7 +6,8 @@ STAMP := catkin_ws/devel/setup.bash
 RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
 PYTEST_ARGS ?=
 
-.PHONY: setup test test-unit test-ros bench demo clean
+.PHONY: setup test test-unit test-ros bench demo soak clean
+SEED ?= 1
 
 setup:
 	bash scripts/setup.sh
@@ -29,6 +30,12 @@ bench: $(STAMP)
 # Thesis S4: the leader fails after one lap, robot1 takes over; the failed leader comes back.
 demo: $(STAMP)
 	$(RUN) rosrun formation_control run_scenario s4_leader_failure --out out/demo
+
+# 30 minutes of simulated time with random failures and recoveries every 20-60 s (seeded).
+soak: $(STAMP)
+	mkdir -p out/soak
+	$(RUN) rosrun formation_control make_soak --seed $(SEED) --duration 1800 --out out/soak/soak.yaml \
+	  && rosrun formation_control run_scenario out/soak/soak.yaml --out out/soak
 
 clean:
 	rm -rf catkin_ws/build catkin_ws/devel $(VENV) .pytest_cache

@@ -9,7 +9,10 @@ Rows:
   speedup: achieved against requested real-time factor, 4 robots;
   controller update: FormationController.step (pure module), follower with 3 robot obstacles;
   pose -> cmd_vel latency through ROS (median, p99), 4 and 32 controllers, speedup 1;
-  S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible).
+  S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible);
+  S4 failure cases (thesis section 4.3): detection latency (last heartbeat of the killed robot
+      to the first role table without it) and re-formation time (every follower within 5 cm of
+      its slot for 5 s) per event, both in simulated time, from each case's report.json.
 """
 import json
 import os
@@ -184,6 +187,28 @@ def bench_s4():
         '%g s simulated in %.0f s wall, speedup 0' % (rep['duration_s'], rep['wall_time_s']))
 
 
+S4_CASES = ['s4_leader_failure', 's4_fail_role1', 's4_fail_role2', 's4_fail_role3',
+            's4_fail_2_1_0']
+
+
+def bench_s4_failures():
+    for name in S4_CASES:
+        out = tempfile.mkdtemp(prefix='fc_bench_%s_' % name)
+        subprocess.run(['rosrun', 'formation_control', 'run_scenario', name, '--out', out,
+                        '--quiet'], check=False, stdout=subprocess.DEVNULL)
+        with open(os.path.join(out, 'report.json')) as f:
+            rep = json.load(f)
+        for event, latency in rep['detection_latency_s'].items():
+            row('%s: detection, %s' % (name, event), '%.2f' % latency if latency else 'never',
+                's', 'goal <= 0.3 s; failure_timeout 0.15 s, heartbeats 30 Hz')
+        for event, t in rep['reformation_time_s'].items():
+            alone = name == 's4_fail_2_1_0' and event.endswith('at 340')
+            row('%s: re-formed, %s' % (name, event), '%.1f' % t if t is not None else
+                ('n/a' if alone else 'never'), 's',
+                'robot3 alone: nothing to re-form' if alone else
+                ('goal <= 15 s' if event.startswith('kill') else 'rejoin from where it stopped'))
+
+
 def main():
     print('Benchmarks on %d cores (%s)' % (os.cpu_count(), ' '.join(os.uname()[2:3])))
     print('  %-44s %12s %-8s %s' % ('what', 'value', 'unit', 'conditions'))
@@ -191,6 +216,7 @@ def main():
     bench_ros()
     if '--quick' not in sys.argv:
         bench_s4()
+        bench_s4_failures()
 
 
 if __name__ == '__main__':
