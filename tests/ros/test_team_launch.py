@@ -1,0 +1,85 @@
+"""team.launch as a user runs it: from a roster and a formations file, 16 robots, bad input."""
+import math
+import os
+import subprocess
+
+import rosnode
+import rospy
+from nav_msgs.msg import Odometry
+
+from formation_control.msg import RoleTable, SimStats
+from harness import ROOT, Recorder, wait_until
+
+DATA = os.path.join(ROOT, 'tests', 'data')
+SIX = ['alpha', 'bravo', 'charlie', 'delta', 'echo', 'foxtrot']
+
+
+def latest(rec):
+    msgs = rec.snapshot()
+    return msgs[-1] if msgs else None
+
+
+def test_roster_and_formations_file_bring_up_the_team(ros):
+    """Six robots named by a roster (two of them on a roslaunch <machine>, this computer) in a
+    column from a user's formations file: roles in roster order, followers on their slots."""
+    stats = Recorder('/sim/stats', SimStats)
+    roles = Recorder('/team/roles', RoleTable)
+    gt = {r: Recorder('/%s/ground_truth' % r, Odometry) for r in SIX}
+    try:
+        ros.launch('team.launch', roster=os.path.join(DATA, 'roster_six.yaml'),
+                   formations=os.path.join(DATA, 'formations_hex.yaml'), formation='column',
+                   speedup=0)
+        wait_until(lambda: latest(stats) and latest(stats).sim_time > 40.0, 180,
+                   what='40 s of simulated time')
+        assert list(latest(stats).robots) == SIX
+        table = latest(roles)
+        assert list(table.slots) == SIX and table.epoch == 1, table
+        nodes = rosnode.get_node_names()
+        assert all('/%s/controller' % r in nodes for r in SIX), nodes
+        # the column: follower k sits 0.6 k m straight behind the leader
+        pos = {}
+        for r in SIX:
+            m = gt[r].snapshot()[-1]
+            pos[r] = (m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y,
+                      2 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w))
+        t0, x0, y0, th0 = pos['alpha']
+        for k, r in enumerate(SIX[1:], start=1):
+            t, x, y, _ = pos[r]
+            assert abs(t - t0) < 0.1
+            sx, sy = x0 - 0.6 * k * math.cos(th0), y0 - 0.6 * k * math.sin(th0)
+            assert math.hypot(x - sx, y - sy) < 0.1, (r, x, y, sx, sy)
+        assert latest(stats).robot_contacts == 0
+    finally:
+        for rec in [stats, roles] + list(gt.values()):
+            rec.close()
+
+
+def test_sixteen_robots_without_editing_xml(ros):
+    roles = Recorder('/team/roles', RoleTable)
+    try:
+        ros.launch('team.launch', robots=16, speedup=0)
+        names = ['robot%d' % i for i in range(16)]
+        wait_until(lambda: latest(roles) and len(latest(roles).standby) == 12, 240,
+                   what='a role table with 4 roles and 12 robots in standby')
+        table = latest(roles)
+        assert list(table.slots) == names[:4] and list(table.standby) == names[4:]
+        nodes = rosnode.get_node_names()
+        assert all('/%s/controller' % r in nodes for r in names)
+    finally:
+        roles.close()
+
+
+def test_bad_roster_stops_roslaunch_before_any_node(ros, tmp_path):
+    bad = tmp_path / 'roster.yaml'
+    bad.write_text('robots:\n  - {name: a, tag_id: 1, address: 10.0.0.1}\n'
+                   '  - {name: a, tag_id: 2, address: 10.0.0.2}\ntag_size: 0.04\n'
+                   'tag_height: 0.05\n')
+    before = set(rosnode.get_node_names())
+    res = subprocess.run(['roslaunch', os.path.join(ROOT, 'launch', 'team.launch'),
+                          'roster:=%s' % bad], env=ros.env, capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode != 0
+    out = res.stdout + res.stderr
+    assert "%s: robots[1].name: duplicate robot 'a'. Fix: list each robot once" % bad in out
+    assert set(rosnode.get_node_names()) == before          # nothing was started
+    assert not rospy.has_param('/sim')
