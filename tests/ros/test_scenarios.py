@@ -211,3 +211,25 @@ def test_seeded_soak_10_minutes(ros_env, tmp_path):
     assert all(t is not None for t in rep['reformation_time_s'].values())
     assert rep['contacts'] == 0 and rep['role_conflicts'] == []
     assert rep['min_inter_robot_distance_m'] >= 0.21
+
+
+def test_freeze_and_drop_localization_events(ros_env, tmp_path):
+    res = run_scenario(ros_env, os.path.join(DATA, 'faults.yaml'), tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    gt, cmd, health = [], [], []
+    with rosbag.Bag(str(tmp_path / 'run.bag')) as bag:
+        for topic, msg, _ in bag.read_messages(['/robot2/ground_truth', '/robot2/mobile_base/cmd_vel',
+                                                '/team/heartbeat']):
+            if topic == '/robot2/ground_truth':
+                gt.append((msg.header.stamp.to_sec(), msg.pose.pose.position.x,
+                           msg.pose.pose.position.y))
+            elif topic == '/team/heartbeat' and msg.robot == 'robot3':
+                health.append((msg.header.stamp.to_sec(), msg.health))
+            elif topic.endswith('cmd_vel'):
+                cmd.append(msg.linear.x)
+    frozen = [(x, y) for t, x, y in gt if t >= 20.05]
+    assert max(abs(x - frozen[0][0]) + abs(y - frozen[0][1]) for x, y in frozen) < 1e-9
+    assert max(cmd[-50:]) > 0.05                   # while its controller still drives it
+    no_pose = [t for t, h in health if h != 0]
+    assert no_pose and 30.4 <= min(no_pose) <= 30.7 and max(no_pose) <= 33.1, no_pose[:3]
+    assert report(tmp_path)['contacts'] == 0
