@@ -8,6 +8,9 @@
   <arg name="scenario" default="$(find formation_control)/scenarios/s4_nominal.yaml"
        doc="scenario file (path, or the name of one in formation_control/scenarios)"/>
   <arg name="robots" default="0" doc="robot count robot0..N-1 instead of the scenario's (0 = file)"/>
+  <arg name="roster" default="" doc="roster file (YAML): the robots (join order) and the computers they run on"/>
+  <arg name="formations" default="" doc="formations file (YAML; default formation_control/config/formations.yaml)"/>
+  <arg name="formation" default="" doc="a formation name from the formations file, instead of the scenario's"/>
   <arg name="sim" default="true" doc="false: drivers and overhead localization (later issues)"/>
   <arg name="localization" default="ideal" doc="ideal | camera (camera: later issue)"/>
   <arg name="rviz" default="false"/>
@@ -15,24 +18,35 @@
   <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
   <arg name="start_paused" default="false" doc="hold simulated time at 0 until /sim/resume"/>
   <arg name="role_manager" default="true" doc="false: static roles from the join order"/>
-  <arg name="sync" default="false" doc="lockstep: time waits for the controllers' answers (reproducible runs)"/>
+  <arg name="sync" default="true" doc="lockstep: simulated time waits for the controllers' answers and the role manager (no false failures when the computer cannot keep up with speedup; false: free-running clock)"/>
 
   <param name="/use_sim_time" value="true"/>
+  <!-- Checked while roslaunch reads this file, before any node starts: a bad scenario, roster
+       or formation stops roslaunch (non-zero exit) with the file, the key and the fix. -->
+  <param name="/team/config" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)'"/>
 
   <node if="$(arg sim)" pkg="formation_control" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="robots" value="$(arg robots)"/>
+    <param name="roster" value="$(arg roster)"/>
+    <param name="formations" value="$(arg formations)"/>
+    <param name="formation" value="$(arg formation)"/>
     <param name="localization" value="$(arg localization)"/>
     <param name="speedup" value="$(arg speedup)"/>
     <param name="clock_period" value="$(arg clock_period)"/>
     <param name="start_paused" value="$(arg start_paused)"/>
     <param name="sync" value="$(arg sync)"/>
+    <!-- time starts when every robot is up (unless a runner holds and resumes it) -->
+    <param name="wait_for_team" value="$(eval 0 if start_paused else 60)"/>
   </node>
 
   <group ns="team">
     <node pkg="formation_control" type="team_bringup" name="bringup" output="screen" required="true">
       <param name="scenario" value="$(arg scenario)"/>
       <param name="robots" value="$(arg robots)"/>
+      <param name="roster" value="$(arg roster)"/>
+      <param name="formations" value="$(arg formations)"/>
+      <param name="formation" value="$(arg formation)"/>
       <param name="sim" value="$(arg sim)"/>
       <param name="localization" value="$(arg localization)"/>
       <param name="robot_launch" value="$(dirname)/robot.launch"/>
@@ -40,10 +54,24 @@
     </node>
     <node if="$(arg role_manager)" pkg="formation_control" type="role_manager" name="role_manager"
           output="screen" respawn="true">
+      <param name="wall_grace" value="$(eval 0 if sync else 0.1)"/>
       <param name="scenario" value="$(arg scenario)"/>
       <param name="robots" value="$(arg robots)"/>
+      <param name="roster" value="$(arg roster)"/>
+      <param name="formations" value="$(arg formations)"/>
+      <param name="formation" value="$(arg formation)"/>
+    </node>
+    <!-- reference path, obstacles, trails, failed robots for rviz (only with rviz: see its docstring) -->
+    <node if="$(arg rviz)" pkg="formation_control" type="monitor" name="monitor" output="log">
+      <param name="scenario" value="$(arg scenario)"/>
+      <param name="robots" value="$(arg robots)"/>
+      <param name="roster" value="$(arg roster)"/>
+      <param name="formations" value="$(arg formations)"/>
+      <param name="formation" value="$(arg formation)"/>
     </node>
   </group>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/team.rviz"/>
+  <!-- output="screen": rviz's warnings and errors show in the terminal (tests/ros/test_rviz.py reads them) -->
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../rviz/team.rviz"
+        output="screen"/>
 </launch>
