@@ -6,7 +6,7 @@ STAMP := catkin_ws/devel/setup.bash
 RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
 PYTEST_ARGS ?=
 
-.PHONY: setup test test-unit test-ros bench demo soak clean
+.PHONY: setup test test-unit test-ros bench demo soak scenarios clean
 SEED ?= 1
 
 setup:
@@ -30,6 +30,10 @@ bench: $(STAMP)
 # Thesis S4: the leader fails after one lap, robot1 takes over; the failed leader comes back.
 demo: $(STAMP)
 	$(RUN) rosrun formation_control run_scenario s4_leader_failure --out out/demo
+
+# Every packaged scenario (thesis S3-1 .. S3-5, E3-1, E3-2, S4 and E4 cases), one table.
+scenarios: $(STAMP)
+	$(RUN) python scripts/all_scenarios.py out/scenarios
 
 # 30 minutes of simulated time with random failures and recoveries every 20-60 s (seeded).
 soak: $(STAMP)

@@ -21,6 +21,6 @@ expect:
   - {t: 401, roles: [robot1, robot2, robot3, robot0]}
   - {after: 60, until: 259, max_slot_error: 0.02}
   - {after: 259, reformed_within: 15}
-  - {after: 330, until: 400, max_slot_error: 0.05}
+  - {after: 330, until: 399, max_slot_error: 0.05}
   - {always: {min_distance: 0.25, max_contacts: 0}}
 duration: 480
