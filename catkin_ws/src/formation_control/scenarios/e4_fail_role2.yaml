@@ -1,0 +1,22 @@
+# E4 (in the simulator, e-puck2 profile): as S4 (thesis section 4.3) on the r = 0.4 m
+# circle with the square of side 0.15 m (thesis_model.md section 7). The S4 case:
+# S4, thesis section 4.3: the follower on role 2 (robot2) is killed at t = 259 s:
+# robot3 3 -> 2, the others keep their roles.
+name: e4_fail_role2
+robots: [robot0, robot1, robot2, robot3]
+profile: epuck2
+formation: square_epuck
+trajectory: {type: circle, center: [0, 0], radius: 0.4, period: 180}
+mode: failover
+# Experimental gains (eps 0.9, b 10, k 2.2); delta 0.05 m as E3-2: the square's adjacent
+# slots are 0.15 m apart, so the region of influence Ri = Ro + Rr + delta must stay below that.
+controller: {eps: 0.9, b: 10, k: 2.2, delta: 0.05}
+events:
+  - {t: 259, kill: robot2}
+expect:
+  - {t: 258, roles: [robot0, robot1, robot2, robot3]}
+  - {t: 260, roles: [robot0, robot1, robot3, ""]}
+  - {after: 60, until: 259, max_slot_error: 0.01}
+  - {after: 259, reformed_within: 60}
+  - {always: {min_distance: 0.07, max_contacts: 0}}
+duration: 300

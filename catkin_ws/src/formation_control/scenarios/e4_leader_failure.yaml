@@ -1,0 +1,26 @@
+# E4 (in the simulator, e-puck2 profile): as S4 (thesis section 4.3) on the r = 0.4 m
+# circle with the square of side 0.15 m (thesis_model.md section 7). The S4 case:
+# the leader is killed after one lap, t = 259 s;
+# robot1 takes the lead, robot2 -> 1, robot3 -> 2. The failed leader is brought back at
+# t = 400 s and joins as a new robot, on role 3.
+name: e4_leader_failure
+robots: [robot0, robot1, robot2, robot3]
+profile: epuck2
+formation: square_epuck
+trajectory: {type: circle, center: [0, 0], radius: 0.4, period: 180}
+mode: failover
+# Experimental gains (eps 0.9, b 10, k 2.2); delta 0.05 m as E3-2: the square's adjacent
+# slots are 0.15 m apart, so the region of influence Ri = Ro + Rr + delta must stay below that.
+controller: {eps: 0.9, b: 10, k: 2.2, delta: 0.05}
+events:
+  - {t: 259, kill: robot0}
+  - {t: 400, launch: robot0}
+expect:
+  - {t: 258, roles: [robot0, robot1, robot2, robot3]}
+  - {t: 260, roles: [robot1, robot2, robot3, ""]}
+  - {t: 401, roles: [robot1, robot2, robot3, robot0]}
+  - {after: 60, until: 259, max_slot_error: 0.01}
+  - {after: 259, reformed_within: 60}
+  - {after: 330, until: 399, max_slot_error: 0.02}
+  - {always: {min_distance: 0.07, max_contacts: 0}}
+duration: 480
