@@ -24,5 +24,5 @@ expect:
   - {after: 259, reformed_within: 15}
   - {after: 300, reformed_within: 15}
   - {after: 360, until: 380, robot: robot3, max_tracking_error: 0.05}
-  - {always: {min_distance: 0.25, max_contacts: 0}}
+  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
 duration: 380

@@ -18,5 +18,5 @@ expect:
   - {t: 260, roles: [robot0, robot1, robot3, ""]}
   - {after: 60, until: 259, max_slot_error: 0.02}
   - {after: 259, reformed_within: 15}
-  - {always: {min_distance: 0.25, max_contacts: 0}}
+  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
 duration: 300

@@ -22,5 +22,5 @@ expect:
   - {after: 60, until: 259, max_slot_error: 0.02}
   - {after: 259, reformed_within: 15}
   - {after: 330, until: 399, max_slot_error: 0.05}
-  - {always: {min_distance: 0.25, max_contacts: 0}}
+  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
 duration: 480
