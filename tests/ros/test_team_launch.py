@@ -36,16 +36,19 @@ def test_roster_and_formations_file_bring_up_the_team(ros):
         assert list(table.slots) == SIX and table.epoch == 1, table
         nodes = rosnode.get_node_names()
         assert all('/%s/controller' % r in nodes for r in SIX), nodes
-        # the column: follower k sits 0.6 k m straight behind the leader
+        # the column: follower k sits 0.6 k m straight behind the leader (poses of one instant:
+        # the simulator stamps every robot's ground truth with the same times)
+        msgs = {r: gt[r].snapshot() for r in SIX}
+        t_common = min(m[-1].header.stamp for m in msgs.values())
         pos = {}
         for r in SIX:
-            m = gt[r].snapshot()[-1]
-            pos[r] = (m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y,
-                      2 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w))
-        t0, x0, y0, th0 = pos['alpha']
+            m = next(m for m in reversed(msgs[r]) if m.header.stamp == t_common)
+            q = m.pose.pose.orientation
+            pos[r] = (m.pose.pose.position.x, m.pose.pose.position.y,
+                      2 * math.atan2(q.z, q.w))
+        x0, y0, th0 = pos['alpha']
         for k, r in enumerate(SIX[1:], start=1):
-            t, x, y, _ = pos[r]
-            assert abs(t - t0) < 0.1
+            x, y, _ = pos[r]
             sx, sy = x0 - 0.6 * k * math.cos(th0), y0 - 0.6 * k * math.sin(th0)
             assert math.hypot(x - sx, y - sy) < 0.1, (r, x, y, sx, sy)
         assert latest(stats).robot_contacts == 0
