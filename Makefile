@@ -29,7 +29,7 @@ bench: $(STAMP)
 
 # Thesis S4: the leader fails after one lap, robot1 takes over; the failed leader comes back.
 demo: $(STAMP)
-	$(RUN) rosrun formation_control run_scenario s4_leader_failure --out out/demo
+	$(RUN) rosrun formation_sim run_scenario s4_leader_failure --out out/demo
 
 # Every packaged scenario (thesis S3-1 .. S3-5, E3-1, E3-2, S4 and E4 cases), one table.
 scenarios: $(STAMP)
@@ -38,8 +38,8 @@ scenarios: $(STAMP)
 # 30 minutes of simulated time with random failures and recoveries every 20-60 s (seeded).
 soak: $(STAMP)
 	mkdir -p out/soak
-	$(RUN) rosrun formation_control make_soak --seed $(SEED) --duration 1800 --out out/soak/soak.yaml \
-	  && rosrun formation_control run_scenario out/soak/soak.yaml --out out/soak
+	$(RUN) rosrun formation_sim make_soak --seed $(SEED) --duration 1800 --out out/soak/soak.yaml \
+	  && rosrun formation_sim run_scenario out/soak/soak.yaml --out out/soak
 
 clean:
 	rm -rf catkin_ws/build catkin_ws/devel $(VENV) .pytest_cache

@@ -40,7 +40,7 @@ def bench_pure():
     from formation_control.posture import LeaderState
     from formation_control.profiles import get_profile
     from formation_control.scenario import load
-    from formation_control.world import World
+    from formation_sim.world import World
     p = get_profile('generic')
     for n in (4, 16, 64):
         w = World(['r%d' % i for i in range(n)], p, [(i * 0.5, 0, 0) for i in range(n)])
@@ -91,13 +91,13 @@ rospy.spin()
 
 
 def sim_rtf(env, n, speedup, measure=8.0, extra=()):
-    from formation_control.msg import SimStats
+    from formation_sim.msg import SimStats
     import rospy
     names = ' '.join('r%d' % i for i in range(n))
     procs = [env.start([sys.executable, '-c', SUBSCRIBER, str(n)], 'sub%d' % n),
              env.start([sys.executable, '-c', DRIVER, str(n)], 'drv%d' % n)]
     time.sleep(2.0)
-    procs.append(env.start(['rosrun', 'formation_control', 'sim', '_robots:=' + names,
+    procs.append(env.start(['rosrun', 'formation_sim', 'sim', '_robots:=' + names,
                             '_speedup:=%g' % speedup, '_localization:=none',
                             '_watchdog:=false', '_ground_truth_rate:=30', '_clock_period:=0.02']
                            + list(extra), 'sim%d' % n))
@@ -179,7 +179,7 @@ def bench_ros():
 
 def bench_s4():
     out = tempfile.mkdtemp(prefix='fc_bench_s4_')
-    subprocess.run(['rosrun', 'formation_control', 'run_scenario', 's4_nominal', '--out', out,
+    subprocess.run(['rosrun', 'formation_sim', 'run_scenario', 's4_nominal', '--out', out,
                     '--quiet'], check=False, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, 'report.json')) as f:
         rep = json.load(f)
@@ -194,7 +194,7 @@ S4_CASES = ['s4_leader_failure', 's4_fail_role1', 's4_fail_role2', 's4_fail_role
 def bench_s4_failures():
     for name in S4_CASES:
         out = tempfile.mkdtemp(prefix='fc_bench_%s_' % name)
-        subprocess.run(['rosrun', 'formation_control', 'run_scenario', name, '--out', out,
+        subprocess.run(['rosrun', 'formation_sim', 'run_scenario', name, '--out', out,
                         '--quiet'], check=False, stdout=subprocess.DEVNULL)
         with open(os.path.join(out, 'report.json')) as f:
             rep = json.load(f)

@@ -12,7 +12,7 @@
   <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
   <arg name="start_paused" default="false"/>
   <param name="/use_sim_time" value="true"/>
-  <node pkg="formation_control" type="sim" name="sim" output="screen" required="true">
+  <node pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
     <param name="robots" value="$(arg robots)" type="str"/>
     <param name="profile" value="$(arg profile)"/>
     <param name="speedup" value="$(arg speedup)"/>

@@ -25,7 +25,7 @@
        or formation stops roslaunch (non-zero exit) with the file, the key and the fix. -->
   <param name="/team/config" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)'"/>
 
-  <node if="$(arg sim)" pkg="formation_control" type="sim" name="sim" output="screen" required="true">
+  <node if="$(arg sim)" pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="robots" value="$(arg robots)"/>
     <param name="roster" value="$(arg roster)"/>
@@ -62,7 +62,7 @@
       <param name="formation" value="$(arg formation)"/>
     </node>
     <!-- reference path, obstacles, trails, failed robots for rviz (only with rviz: see its docstring) -->
-    <node if="$(arg rviz)" pkg="formation_control" type="monitor" name="monitor" output="log">
+    <node if="$(arg rviz)" pkg="formation_sim" type="monitor" name="monitor" output="log">
       <param name="scenario" value="$(arg scenario)"/>
       <param name="robots" value="$(arg robots)"/>
       <param name="roster" value="$(arg roster)"/>

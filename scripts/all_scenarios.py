@@ -2,7 +2,7 @@
 
     python scripts/all_scenarios.py [OUT_DIR] [NAME ...]
 
-Each scenario runs through `rosrun formation_control run_scenario NAME --out OUT_DIR/NAME`;
+Each scenario runs through `rosrun formation_sim run_scenario NAME --out OUT_DIR/NAME`;
 the table is built from the report.json files. Exit status 1 if any scenario failed.
 """
 import json
@@ -25,7 +25,7 @@ def main(argv):
     rows, failed = [], []
     for name in names:
         d = os.path.join(out, name)
-        subprocess.run(['rosrun', 'formation_control', 'run_scenario', name, '--out', d,
+        subprocess.run(['rosrun', 'formation_sim', 'run_scenario', name, '--out', d,
                         '--quiet'], stdout=subprocess.DEVNULL)
         try:
             with open(os.path.join(d, 'report.json')) as f:

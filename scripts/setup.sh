@@ -15,6 +15,7 @@ APT_PACKAGES=(
   rosbash python3-rosnode python3-rostopic python3-rosservice python3-rosparam
   ros-std-msgs ros-geometry-msgs ros-nav-msgs ros-sensor-msgs ros-visualization-msgs
   libstd-msgs-dev libgeometry-msgs-dev python3-yaml python3-numpy python3-matplotlib python3-tf2-msgs
+  python3-diagnostic-msgs ros-diagnostic-msgs python3-rospkg
   rviz xvfb xauth imagemagick procps python3-pil
 )
 

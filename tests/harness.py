@@ -9,7 +9,7 @@ import subprocess
 import threading
 import time
 
-from formation_control.processes import free_port, stop_group  # noqa: F401 (re-exported)
+from formation_sim.processes import free_port, stop_group  # noqa: F401 (re-exported)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH_DIR = os.path.join(ROOT, 'launch')

@@ -13,7 +13,7 @@ DATA = os.path.join(ROOT, 'tests', 'data')
 
 
 def run_scenario(ros_env, scenario, out, timeout=900):
-    return subprocess.run(['rosrun', 'formation_control', 'run_scenario', scenario, '--out',
+    return subprocess.run(['rosrun', 'formation_sim', 'run_scenario', scenario, '--out',
                            str(out), '--quiet'], env=ros_env.env, capture_output=True, text=True,
                           timeout=timeout)
 
@@ -201,7 +201,7 @@ def test_seeded_soak_10_minutes(ros_env, tmp_path):
     """Random failures and recoveries every 20-60 s for 600 s of simulated time (seed 7):
     no contact, never closer than 2 Rr, no role conflict, re-formed after every event."""
     soak = tmp_path / 'soak.yaml'
-    subprocess.run(['rosrun', 'formation_control', 'make_soak', '--seed', '7', '--duration',
+    subprocess.run(['rosrun', 'formation_sim', 'make_soak', '--seed', '7', '--duration',
                     '600', '--out', str(soak)], env=ros_env.env, check=True, timeout=60)
     res = run_scenario(ros_env, str(soak), tmp_path, timeout=1500)
     assert res.returncode == 0, res.stdout + res.stderr

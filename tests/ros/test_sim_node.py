@@ -13,8 +13,8 @@ from std_srvs.srv import Empty
 from tf2_msgs.msg import TFMessage
 
 from harness import Recorder, wait_until
-from formation_control.msg import Contact, SimStats
-from formation_control.srv import RobotFault
+from formation_sim.msg import Contact, SimStats
+from formation_sim.srv import RobotFault
 
 
 def start_sim(ros, **args):
@@ -101,7 +101,7 @@ def test_watchdog_stops_a_robot_whose_commands_stop(ros):
 
 
 def test_watchdog_can_be_disabled_as_a_fault(ros):
-    proc = ros.start(['rosrun', 'formation_control', 'sim', '_robots:=1', '_watchdog:=false',
+    proc = ros.start(['rosrun', 'formation_sim', 'sim', '_robots:=1', '_watchdog:=false',
                       '_speedup:=2'], 'sim_nowatchdog')
     gt = Recorder('/robot0/ground_truth', Odometry)
     gt.wait_count(1, 30)

@@ -7,7 +7,8 @@ import rosnode
 import rospy
 from nav_msgs.msg import Odometry
 
-from formation_control.msg import RoleTable, SimStats
+from formation_control.msg import RoleTable
+from formation_sim.msg import SimStats
 from harness import ROOT, Recorder, wait_until
 
 DATA = os.path.join(ROOT, 'tests', 'data')

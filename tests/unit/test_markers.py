@@ -1,11 +1,11 @@
-"""Tests of formation_control.markers: what the team monitor (nodes/monitor) draws in rviz."""
+"""Tests of formation_sim.markers: what the team monitor (nodes/monitor) draws in rviz."""
 import ast
 import math
 import os
 
 import pytest
 
-from formation_control import markers as mk
+from formation_sim import markers as mk
 from formation_control.trajectories import make_trajectory
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))

@@ -1,11 +1,11 @@
-"""Tests of the run metrics (formation_control.metrics) on synthetic runs."""
+"""Tests of the run metrics (formation_sim.metrics) on synthetic runs."""
 import math
 
 import numpy as np
 import pytest
 
-from formation_control import metrics
-from formation_control.runlog import Run, States, Track
+from formation_sim import metrics
+from formation_sim.runlog import Run, States, Track
 from formation_control.scenario import Event, Slot
 
 DT = 0.02

@@ -1,10 +1,10 @@
-"""Roster and formations files, and the team team.launch runs (scenario.load_team)."""
+"""Roster and formations files, and the team team.launch runs (team.load_team)."""
 import os
 
 import pytest
 import yaml
 
-from formation_control import scenario
+from formation_control import scenario, team
 from formation_control.roster import RosterError, load_roster, parse_roster
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'data')
@@ -69,16 +69,16 @@ def test_roster_file_errors(tmp_path):
 
 
 def test_load_team_with_roster_formations_and_robot_count():
-    scn, roster = scenario.load_team('s4_nominal', roster=os.path.join(DATA, 'roster_six.yaml'),
+    scn, roster = team.load_team('s4_nominal', roster=os.path.join(DATA, 'roster_six.yaml'),
                                      formations=os.path.join(DATA, 'formations_hex.yaml'),
                                      formation='column')
     assert scn.robots == ['alpha', 'bravo', 'charlie', 'delta', 'echo', 'foxtrot']
     assert scn.n_roles == 6 and [round(s.l, 2) for s in scn.slots] == [0.6, 1.2, 1.8, 2.4, 3.0]
     assert roster.machines['lab_pc'].address == '127.0.0.1'
-    scn, roster = scenario.load_team('s4_nominal', robots=16)
+    scn, roster = team.load_team('s4_nominal', robots=16)
     assert roster is None and len(scn.robots) == 16 and scn.n_roles == 4
     with pytest.raises(scenario.ScenarioError, match='both name the robots'):
-        scenario.load_team('s4_nominal', robots=3, roster=os.path.join(DATA, 'roster_six.yaml'))
+        team.load_team('s4_nominal', robots=3, roster=os.path.join(DATA, 'roster_six.yaml'))
 
 
 def test_bad_formations_file_names_the_file_and_formation(tmp_path):
@@ -87,12 +87,12 @@ def test_bad_formations_file_names_the_file_and_formation(tmp_path):
                  'typo:\n  slots:\n    - {l: 1.0, phi: 180}\n'
                  'empty: {}\n')
     with pytest.raises(scenario.ScenarioError) as e:
-        scenario.load_team('s4_nominal', formations=str(f), formation='tight')
+        team.load_team('s4_nominal', formations=str(f), formation='tight')
     assert str(e.value).startswith('%s: tight.slots: roles 0 and 1 are 0.100 m apart' % f)
     with pytest.raises(scenario.ScenarioError) as e:
-        scenario.load_team('s4_nominal', formations=str(f), formation='typo')
+        team.load_team('s4_nominal', formations=str(f), formation='typo')
     assert str(e.value).startswith('%s: typo.slots[0].phi: unknown key' % f)
     with pytest.raises(scenario.ScenarioError, match='empty: missing field slots'):
-        scenario.load_team('s4_nominal', formations=str(f), formation='empty')
+        team.load_team('s4_nominal', formations=str(f), formation='empty')
     with pytest.raises(scenario.ScenarioError, match="unknown formation 'nope'"):
-        scenario.load_team('s4_nominal', formations=str(f), formation='nope')
+        team.load_team('s4_nominal', formations=str(f), formation='nope')

@@ -7,6 +7,7 @@ import pytest
 import yaml
 
 from formation_control import scenario as sc
+from formation_control import team
 
 GOOD = {'name': 'x', 'robots': ['robot0', 'robot1'], 'formation': 'rhombus',
         'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180},
@@ -67,6 +68,6 @@ def test_unknown_scenario_name_lists_the_packaged_ones():
 
 
 def test_robot_count_override():
-    s = sc.with_robot_count(sc.load('s4_nominal'), 6)
+    s = team.with_robot_count(sc.load('s4_nominal'), 6)
     assert s.robots == ['robot%d' % i for i in range(6)]
     assert len({tuple(round(v, 6) for v in s.initial_pose(r)[:2]) for r in s.robots}) == 6

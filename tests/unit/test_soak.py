@@ -1,9 +1,9 @@
-"""Tests of the soak scenario generator (formation_control.soak)."""
+"""Tests of the soak scenario generator (formation_sim.soak)."""
 import pytest
 import yaml
 
 from formation_control import scenario
-from formation_control.soak import soak_events, soak_scenario
+from formation_sim.soak import soak_events, soak_scenario
 
 ROBOTS = ['robot0', 'robot1', 'robot2', 'robot3']
 

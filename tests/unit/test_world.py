@@ -1,4 +1,4 @@
-"""The simulator's physics (formation_control.kinematics and .world), without ROS."""
+"""The simulator's physics (formation_control.kinematics, formation_sim.world), without ROS."""
 import math
 import subprocess
 import sys
@@ -8,7 +8,7 @@ import pytest
 
 from formation_control.kinematics import integrate_unicycle, saturate_wheels
 from formation_control.profiles import get_profile, load_profiles
-from formation_control.world import DiscObstacle, WheelNoise, World
+from formation_sim.world import DiscObstacle, WheelNoise, World
 
 
 def test_exact_integration_ends_on_the_analytic_pose():

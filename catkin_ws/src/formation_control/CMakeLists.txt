@@ -9,13 +9,8 @@ add_message_files(FILES
   RoleTable.msg
   Heartbeat.msg
   LeaderState.msg
-  Contact.msg
-  SimStats.msg
   ControllerState.msg
   Heard.msg
-)
-add_service_files(FILES
-  RobotFault.srv
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

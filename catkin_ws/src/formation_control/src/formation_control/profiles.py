@@ -5,14 +5,13 @@ speeds vR, vL [m/s] and axle length L [m]. Commands are saturated by scaling bot
 same factor, which keeps the path curvature w / v (thesis_model.md section 1).
 """
 import math
-import os
 from dataclasses import dataclass
 from typing import Optional
 
 import yaml
 
-PROFILES_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                             '..', '..', 'config', 'profiles.yaml')
+from formation_control.paths import PROFILES_FILE
+
 
 
 @dataclass(frozen=True)

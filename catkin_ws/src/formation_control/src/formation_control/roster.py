@@ -18,9 +18,9 @@ import re
 from dataclasses import dataclass
 from typing import Dict, List, Optional
 
-import yaml
 
-from formation_control.scenario import ScenarioError
+from formation_control import schema
+from formation_control.schema import ScenarioError
 
 TOP_KEYS = {'robots', 'tag_size', 'tag_height', 'machines'}
 ROBOT_KEYS = {'name', 'tag_id', 'address', 'port', 'heading_offset_deg', 'machine'}
@@ -68,20 +68,11 @@ class Roster:
 
 
 def _fail(source, key, problem, fix):
-    raise RosterError('%s: %s: %s. Fix: %s' % (source, key, problem, fix))
+    schema.fail(source, key, problem, fix, RosterError)
 
 
 def _keys(source, key, d, allowed, required=()):
-    if not isinstance(d, dict):
-        _fail(source, key, 'expected a mapping, got %r' % (d,), 'write it as {key: value}')
-    unknown = sorted(set(d) - allowed)
-    if unknown:
-        _fail(source, '%s.%s' % (key, unknown[0]) if key else unknown[0], 'unknown key',
-              'use one of %s' % sorted(allowed))
-    for req in required:
-        if req not in d:
-            _fail(source, key or req, 'missing field %r' % req,
-                  'add %s (see README "Roster files")' % req)
+    schema.check_keys(source, key, d, allowed, required, RosterError)
 
 
 def _positive(source, key, v):
@@ -91,9 +82,7 @@ def _positive(source, key, v):
 
 
 def _int(source, key, v, lo, hi, what):
-    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        _fail(source, key, 'expected an integer %d..%d, got %r' % (lo, hi, v), what)
-    return v
+    return schema.integer(source, key, v, lo, hi, what, RosterError)
 
 
 def _address(source, key, v):
@@ -171,12 +160,4 @@ def parse_roster(data, source='<roster>'):
 
 def load_roster(path):
     """Load and validate a roster file."""
-    try:
-        with open(path) as f:
-            data = yaml.safe_load(f)
-    except OSError as e:
-        raise RosterError('%s: cannot read the roster: %s. Fix: give an existing file'
-                          % (path, e.strerror)) from None
-    except yaml.YAMLError as e:
-        raise RosterError('%s: not valid YAML: %s' % (path, e)) from None
-    return parse_roster(data, source=path)
+    return parse_roster(schema.load_yaml(path, 'roster', RosterError), source=path)

@@ -6,11 +6,8 @@ the geometry here lets it be tested without a master. Lengths m, angles rad, tim
 import math
 from collections import deque
 
-# Per role (index = rank, 0 = leader). The same list as ROLE_COLOURS in nodes/controller, which
-# colours the robots' own discs and labels (tests/unit/test_markers.py checks they agree).
-ROLE_COLOURS = [(1.0, 0.8, 0.0), (0.1, 0.6, 1.0), (0.2, 0.8, 0.3), (0.8, 0.3, 0.9),
-                (1.0, 0.4, 0.3), (0.3, 0.9, 0.9)]
-NO_ROLE_COLOUR = (0.5, 0.5, 0.5)     # standby robots (as the controller draws them)
+from formation_control.colours import NO_ROLE_COLOUR, ROLE_COLOURS, role_colour  # noqa: F401 (re-exported)
+
 FAILED_COLOUR = (0.45, 0.45, 0.45)   # a failed robot's disc
 CROSS_COLOUR = (1.0, 0.15, 0.15)     # the X over it and its "failed" label (TF's x axes: 1, 0, 0)
 REFERENCE_COLOUR = (0.85, 0.85, 0.85)
@@ -19,11 +16,6 @@ INFLUENCE_COLOUR = (1.0, 0.55, 0.0)  # rings of radius Ri (translucent in the mo
 
 PERIODIC_SAMPLES = 180     # points over one period of a closed reference (2 deg of a circle)
 LINE_SAMPLES = 50
-
-
-def role_colour(role):
-    """The colour of a role (the controller's), grey for no role (-1)."""
-    return ROLE_COLOURS[role % len(ROLE_COLOURS)] if role >= 0 else NO_ROLE_COLOUR
 
 
 def reference_points(trajectory, spec, duration):
