@@ -18,3 +18,14 @@ def wrap_angle(a):
     if w <= 0.0:
         w += 2.0 * math.pi
     return w - math.pi
+
+
+def yaw_from_quaternion(x, y, z, w):
+    """Heading [rad] in (-pi, pi] of the body's +x axis projected on the floor plane, from a
+    unit quaternion (x, y, z, w): atan2 of the rotated x axis' (y, x) components. For a planar
+    rotation (x = y = 0) it equals 2 atan2(z, w), wrapped.
+
+    >>> round(yaw_from_quaternion(0.0, 0.0, math.sin(0.5), math.cos(0.5)), 6)
+    1.0
+    """
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
