@@ -1,6 +1,7 @@
-<!-- One robot's nodes: its controller (and, when not simulated, its e-puck2 driver, which
-     arrives with the driver issue). Used by team.launch for every robot, and by hand or by
-     the scenario runner to bring a failed robot back:
+<!-- One robot's nodes: its controller and, when not simulated (sim:=hil or false), its e-puck2
+     driver (package epuck2_driver, which arrives with the driver issue: until then the check
+     below stops with that message). Used by team.launch for every robot (through
+     /team/bringup), and by hand or by the scenario runner to bring a failed robot back:
        roslaunch launch/robot.launch robot:=robot0 scenario:=s4_leader_failure -->
 <launch>
   <arg name="robot" doc="the robot's name, as in the scenario/roster"/>
@@ -11,7 +12,15 @@
   <arg name="formations" default="" doc="formations file (default config/formations.yaml)"/>
   <arg name="formation" default="" doc="a formation name from it, instead of the scenario's"/>
   <arg name="machine" default="" doc="a roslaunch machine declared by the includer (roster)"/>
-  <param name="/use_sim_time" value="true"/>
+  <arg name="sim" default="true" doc="true | hil | false, as team.launch"/>
+  <arg name="localization" default="" doc="ideal | camera; empty: the scenario's"/>
+  <arg name="checked" default="false" doc="true when the includer (team.launch) has already run the check"/>
+
+  <!-- simulated time only when the simulator runs -->
+  <param name="/use_sim_time" value="$(eval sim != 'false')"/>
+  <!-- a robot brought back by hand: the same check as team.launch (unknown robot, bad file,
+       missing mode), before any node starts -->
+  <param unless="$(arg checked)" name="/team/config_$(arg robot)" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)'"/>
   <group ns="$(arg robot)">
     <node pkg="formation_control" type="controller" name="controller" output="log"
           machine="$(arg machine)">

@@ -11,29 +11,30 @@
   <arg name="roster" default="" doc="roster file (YAML): the robots (join order) and the computers they run on"/>
   <arg name="formations" default="" doc="formations file (YAML; default formation_control/config/formations.yaml)"/>
   <arg name="formation" default="" doc="a formation name from the formations file, instead of the scenario's"/>
-  <arg name="sim" default="true" doc="false: drivers and overhead localization (later issues)"/>
-  <arg name="localization" default="ideal" doc="ideal | camera (camera: later issue)"/>
+  <arg name="sim" default="true" doc="true: the simulator moves the robots | hil: every robot through its e-puck2 driver, TCP and a firmware emulator, bodies in the simulator | false: real robots (drivers for the roster's addresses, overhead camera)"/>
+  <arg name="localization" default="" doc="ideal | camera; empty: the scenario's localization"/>
   <arg name="rviz" default="false"/>
-  <arg name="speedup" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
-  <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
+  <arg name="speedup" default="" doc="simulated seconds per wall second; 0 = as fast as possible; empty: the scenario's sim.speedup, else 1 (real time)"/>
+  <arg name="clock_period" default="" doc="simulated seconds between /clock messages; empty: the scenario's sim.clock_period, else 0.01"/>
   <arg name="start_paused" default="false" doc="hold simulated time at 0 until /sim/resume"/>
   <arg name="role_manager" default="true" doc="false: static roles from the join order"/>
   <arg name="sync" default="true" doc="lockstep: simulated time waits for the controllers' answers and the role manager (no false failures when the computer cannot keep up with speedup; false: free-running clock)"/>
 
-  <param name="/use_sim_time" value="true"/>
-  <!-- Checked while roslaunch reads this file, before any node starts: a bad scenario, roster
-       or formation stops roslaunch (non-zero exit) with the file, the key and the fix. -->
-  <param name="/team/config" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)'"/>
+  <!-- simulated time only when the simulator runs (sim true or hil); wall time on real robots -->
+  <param name="/use_sim_time" value="$(eval sim != 'false')"/>
+  <!-- Checked while roslaunch reads this file, before any node starts: a bad scenario, roster,
+       formation or mode stops roslaunch (non-zero exit) with the file, the key and the fix. -->
+  <param name="/team/config" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)'"/>
 
-  <node if="$(arg sim)" pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
+  <node if="$(eval sim != 'false')" pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="robots" value="$(arg robots)"/>
     <param name="roster" value="$(arg roster)"/>
     <param name="formations" value="$(arg formations)"/>
     <param name="formation" value="$(arg formation)"/>
-    <param name="localization" value="$(arg localization)"/>
-    <param name="speedup" value="$(arg speedup)"/>
-    <param name="clock_period" value="$(arg clock_period)"/>
+    <param name="localization" value="$(arg localization)" type="str"/>
+    <param name="speedup" value="$(arg speedup)" type="str"/>
+    <param name="clock_period" value="$(arg clock_period)" type="str"/>
     <param name="start_paused" value="$(arg start_paused)"/>
     <param name="sync" value="$(arg sync)"/>
     <!-- time starts when every robot is up (unless a runner holds and resumes it) -->
@@ -47,8 +48,8 @@
       <param name="roster" value="$(arg roster)"/>
       <param name="formations" value="$(arg formations)"/>
       <param name="formation" value="$(arg formation)"/>
-      <param name="sim" value="$(arg sim)"/>
-      <param name="localization" value="$(arg localization)"/>
+      <param name="sim" value="$(arg sim)" type="str"/>
+      <param name="localization" value="$(arg localization)" type="str"/>
       <param name="robot_launch" value="$(dirname)/robot.launch"/>
       <param name="static_roles" value="$(eval not role_manager)"/>
     </node>

@@ -3,10 +3,13 @@ import math
 import os
 import subprocess
 
+import pytest
 import rosnode
 import rospy
+import yaml
 from nav_msgs.msg import Odometry
 
+from formation_control.angles import yaw_from_quaternion
 from formation_control.msg import RoleTable
 from formation_sim.msg import SimStats
 from harness import ROOT, Recorder, wait_until
@@ -46,7 +49,7 @@ def test_roster_and_formations_file_bring_up_the_team(ros):
             m = next(m for m in reversed(msgs[r]) if m.header.stamp == t_common)
             q = m.pose.pose.orientation
             pos[r] = (m.pose.pose.position.x, m.pose.pose.position.y,
-                      2 * math.atan2(q.z, q.w))
+                      yaw_from_quaternion(q.x, q.y, q.z, q.w))
         x0, y0, th0 = pos['alpha']
         for k, r in enumerate(SIX[1:], start=1):
             x, y, _ = pos[r]
@@ -87,3 +90,39 @@ def test_bad_roster_stops_roslaunch_before_any_node(ros, tmp_path):
     assert "%s: robots[1].name: duplicate robot 'a'. Fix: list each robot once" % bad in out
     assert set(rosnode.get_node_names()) == before          # nothing was started
     assert not rospy.has_param('/sim')
+
+
+def roslaunch(ros, launch, *args, dump=False):
+    cmd = ['roslaunch'] + (['--dump-params'] if dump else []) + [
+        os.path.join(ROOT, 'launch', launch)] + list(args)
+    return subprocess.run(cmd, env=ros.env, capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize('launch, args, line', [
+    ('team.launch', ['sim:=hil'], 'team.launch: sim:=hil runs every robot through its e-puck2 '
+     'driver (package epuck2_driver), which is not in this workspace yet'),
+    ('team.launch', ['sim:=false', 'localization:=camera'], 'team.launch: sim:=false runs every '
+     'robot through its e-puck2 driver'),
+    ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'camera.yaml')],
+     'camera.yaml: localization: camera: needs the overhead AprilTag localization'),
+    ('robot.launch', ['robot:=robot9'], 'team.launch: robot:=robot9: not in the team robot0 '
+     'robot1 robot2 robot3. Fix: give one of them'),
+])
+def test_a_mode_not_available_or_an_unknown_robot_stops_before_any_node(ros, launch, args, line):
+    """Sim, hil or real is a launch choice: what this workspace cannot run yet stops with one
+    clear line, never silently falls back (a scenario saying camera never runs ideal)."""
+    before = set(rosnode.get_node_names())
+    res = roslaunch(ros, launch, *args)
+    assert res.returncode != 0
+    assert line in res.stdout + res.stderr, res.stdout + res.stderr
+    assert set(rosnode.get_node_names()) == before
+
+
+def test_simulated_time_only_when_the_simulator_runs_and_defaults_defer_to_the_scenario(ros):
+    res = roslaunch(ros, 'team.launch', dump=True)
+    assert res.returncode == 0, res.stderr
+    params = yaml.safe_load(res.stdout)
+    assert params['/use_sim_time'] is True
+    # launch defaults left empty: the simulator takes the scenario's localization and speed-up
+    assert params['/sim/localization'] == '' and params['/sim/speedup'] == ''
+    assert params['/team/bringup/sim'] == 'true'
