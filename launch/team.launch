@@ -1,4 +1,4 @@
-<!-- The whole team (INTERFACE.md "Launch"). From the repository root:
+<!-- The whole team (docs/INTERFACE.md "Launch"). From the repository root:
        roslaunch launch/team.launch                              # the S4 setup, real time
        roslaunch launch/team.launch scenario:=s3_1 speedup:=5 rviz:=true
        roslaunch launch/team.launch robots:=6                    # quick start, no file

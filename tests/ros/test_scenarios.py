@@ -137,7 +137,7 @@ def test_s3_4_periodic_leader_switch(ros_env, tmp_path):
 
 
 S4_FAILURES = {
-    # scenario: the role tables in order (thesis section 4.3, thesis_model.md section 5)
+    # scenario: the role tables in order (thesis section 4.3, docs/thesis_model.md section 5)
     's4_fail_role1': [['robot0', 'robot1', 'robot2', 'robot3'],
                       ['robot0', 'robot2', 'robot3', '']],
     's4_fail_role2': [['robot0', 'robot1', 'robot2', 'robot3'],

@@ -1,6 +1,6 @@
 """Tests of formation_control.roles: thesis Algorithm 3 (section 4.3 cases) and the periodic switch.
 
-Cases follow reference/thesis_model.md sections 5 and 6; the random test checks the invariants
+Cases follow docs/thesis_model.md sections 5 and 6; the random test checks the invariants
 against a queue model (members in role order followed by standby).
 """
 import importlib.util

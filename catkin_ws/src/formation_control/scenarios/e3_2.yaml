@@ -1,6 +1,6 @@
 # E3-2 (in the simulator): 4 e-puck2 on the r = 0.4 m circle (T = 180 s), a square of side
 # 0.15 m; after each lap the robot on role 1 (270 deg) takes the lead, the robots at 225 and
-# 180 deg move up to 270 and 225 deg, and the former leader takes 180 deg (thesis_model.md
+# 180 deg move up to 270 and 225 deg, and the former leader takes 180 deg (docs/thesis_model.md
 # section 6). 4 laps, so each robot leads one lap. Experimental gains.
 name: e3_2
 description: 4 e-puck2, leader switch per lap

@@ -1,5 +1,5 @@
 # E4 (in the simulator, e-puck2 profile): as S4 (thesis section 4.3) on the r = 0.4 m
-# circle with the square of side 0.15 m (thesis_model.md section 7). The S4 case:
+# circle with the square of side 0.15 m (docs/thesis_model.md section 7). The S4 case:
 # S4, thesis section 4.3: roles 2, 1 and 0 fail in turn (robot2 at t = 259 s, robot1 at
 # 300 s (chosen), robot0 at 340 s (chosen)): robot3 moves up 3 -> 2 -> 1 -> 0 and ends alone,
 # leading on the reference past the three failed robots.

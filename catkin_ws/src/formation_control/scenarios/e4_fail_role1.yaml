@@ -1,5 +1,5 @@
 # E4 (in the simulator, e-puck2 profile): as S4 (thesis section 4.3) on the r = 0.4 m
-# circle with the square of side 0.15 m (thesis_model.md section 7). The S4 case:
+# circle with the square of side 0.15 m (docs/thesis_model.md section 7). The S4 case:
 # S4, thesis section 4.3: the follower on role 1 (robot1) is killed after one lap (t = 259 s).
 # The leader keeps its role; robot2 2 -> 1, robot3 3 -> 2.
 name: e4_fail_role1

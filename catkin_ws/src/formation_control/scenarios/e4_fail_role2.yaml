@@ -1,5 +1,5 @@
 # E4 (in the simulator, e-puck2 profile): as S4 (thesis section 4.3) on the r = 0.4 m
-# circle with the square of side 0.15 m (thesis_model.md section 7). The S4 case:
+# circle with the square of side 0.15 m (docs/thesis_model.md section 7). The S4 case:
 # S4, thesis section 4.3: the follower on role 2 (robot2) is killed at t = 259 s:
 # robot3 3 -> 2, the others keep their roles.
 name: e4_fail_role2

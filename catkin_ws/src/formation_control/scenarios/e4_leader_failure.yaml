@@ -1,5 +1,5 @@
 # E4 (in the simulator, e-puck2 profile): as S4 (thesis section 4.3) on the r = 0.4 m
-# circle with the square of side 0.15 m (thesis_model.md section 7). The S4 case:
+# circle with the square of side 0.15 m (docs/thesis_model.md section 7). The S4 case:
 # the leader is killed after one lap, t = 259 s;
 # robot1 takes the lead, robot2 -> 1, robot3 -> 2. The failed leader is brought back at
 # t = 400 s and joins as a new robot, on role 3.

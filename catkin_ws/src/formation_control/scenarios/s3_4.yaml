@@ -1,6 +1,6 @@
 # S3-4: 3 robots on the circle of eq. 3.20 (the thesis text says eq. 3.21 but describes the
 # circle), periodic leader switch every T/3 = 60 s: robot0 leads the first third, robot1 the
-# second, robot2 the last (thesis_model.md section 6).
+# second, robot2 the last (docs/thesis_model.md section 6).
 name: s3_4
 robots: [robot0, robot1, robot2]
 profile: generic

@@ -1,5 +1,5 @@
 # S4 without failures: 4 robots in a rhombus of side 1 m on the circle r = 4 m, T = 180 s
-# (thesis chapter 4, thesis_model.md section 7). Followers must hold their slots.
+# (thesis chapter 4, docs/thesis_model.md section 7). Followers must hold their slots.
 name: s4_nominal
 robots: [robot0, robot1, robot2, robot3]
 profile: generic

@@ -2,7 +2,7 @@
 
 Reference: "Leader-Follower Formation Control of ROS Enabled Mobile Robots Subject to Robots
 Failure", Algorithm 3 ("Assignment algorithm"), section 4.3 (failure cases) and the periodic
-switch of chapter 3; distilled in ``reference/thesis_model.md`` sections 5 and 6.
+switch of chapter 3; distilled in ``docs/thesis_model.md`` sections 5 and 6.
 
 Roles are ranked 0 (leader) .. n-1 (lowest follower); n is the number of formation roles
 (1 leader + the formation's slots), not the number of robots. The rules implemented:
@@ -29,7 +29,7 @@ from collections import namedtuple
 from dataclasses import dataclass
 from typing import Tuple
 
-VACANT = ''                       # slot value of a vacant role (INTERFACE.md, RoleTable.slots)
+VACANT = ''                       # slot value of a vacant role (docs/INTERFACE.md, RoleTable.slots)
 NO_ROLE = -1                      # heartbeat role of a robot acting on no role
 MODES = ('failover', 'rotate')
 
@@ -137,8 +137,8 @@ def check_invariants(table, roster=None):
 def role_conflict(heartbeats):
     """Conflicting claims among ``heartbeats``, an iterable of (robot, role, epoch).
 
-    A role conflict (INTERFACE.md) is two different robots acting on the same role (>= 0) in the
-    same epoch. Repeated heartbeats of one robot are not a conflict. Returns a sorted list of
+    A role conflict (docs/INTERFACE.md) is two different robots acting on the same role (>= 0)
+    in the same epoch. Repeated heartbeats of one robot are not a conflict. Returns a sorted list of
     ``RoleConflict(epoch, role, (robot_a, robot_b))``, one per pair; empty means no conflict.
     """
     holders = {}                                  # (epoch, role) -> set of robots
@@ -308,7 +308,7 @@ class RoleAssigner:
         return self._commit(*self._join(slots, standby, new))
 
     def rotate(self):
-        """Periodic leader switch (thesis chapter 3, thesis_model.md section 6).
+        """Periodic leader switch (thesis chapter 3, docs/thesis_model.md section 6).
 
         The robot on role 1 takes the lead, every robot moves up one role and the former leader
         goes to the last occupied role: role := (role - 1) mod m. Standby is unaffected. With

@@ -1,4 +1,5 @@
-"""Roster files (INTERFACE.md "Roster, tags and camera"): who is in the team, loaded and checked.
+"""Roster files (docs/INTERFACE.md "Roster, tags and camera"): who is in the team, loaded and
+checked.
 
     robots:                       # join order
       - {name: robot0, tag_id: 0, address: 192.168.1.10, port: 1000, heading_offset_deg: 0,

@@ -20,7 +20,7 @@ from the parametrisation (no finite differences), for the tracking controller of
 
 From the path derivatives the unicycle reference follows (as eq. 3.8 - 3.11 for the followers):
 theta = atan2(y', x'), v = sqrt(x'^2 + y'^2), w = (x' y'' - y' x'') / v^2 (the curvature formula
-with "-", see thesis_model.md section 3), v_dot = (x' x'' + y' y'') / v and
+with "-", see docs/thesis_model.md section 3), v_dot = (x' x'' + y' y'') / v and
 w_dot = ((x' y''' - y' x''') v^2 - (x' y'' - y' x'') 2 (x' x'' + y' y'')) / v^4.
 
 Angles [rad] unless a name ends in ``_deg``; lengths [m]; times [s]; REP 103 (z up, CCW > 0).
@@ -285,7 +285,7 @@ _SPECS = {
 
 
 def make_trajectory(spec):
-    """Build a trajectory from the scenario dict form (INTERFACE.md, "Scenarios").
+    """Build a trajectory from the scenario dict form (docs/INTERFACE.md, "Scenarios").
 
     Parameters
     ----------
