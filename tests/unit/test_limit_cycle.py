@@ -149,6 +149,8 @@ def test_profile_defaults_scale_with_robot_radius():
     g = LimitCycleAvoider.for_profile(GENERIC)
     e = LimitCycleAvoider.for_profile(EPUCK)
     assert (g.k, e.k) == (1.8, 2.2)                               # thesis: sims / experiments
+    assert (g.k, g.v_nominal) == (GENERIC.gains['k'], GENERIC.gains['v_avoid'])   # profiles.yaml
+    assert (e.k, e.v_nominal) == (EPUCK.gains['k'], EPUCK.gains['v_avoid'])
     assert g.v_nominal < GENERIC.wheel_limit and e.v_nominal < EPUCK.wheel_limit
     assert g.delta == pytest.approx(2 * 0.105) and e.delta == pytest.approx(2 * 0.035)
     for a in (g, e):
@@ -193,7 +195,7 @@ def test_field_converges_to_cycle_radius(form, rc, start, s):
 
 
 def test_printed_field_barely_converges_at_small_scale():
-    """thesis_model.md section 7: at Rc ~ 0.1 m the printed radial term is ~1e-2, so the
+    """docs/thesis_model.md section 7: at Rc ~ 0.1 m the printed radial term is ~1e-2, so the
     robot keeps orbiting near its entry radius; the normalised form converges."""
     rc = 0.1225                                        # e-puck2 around an e-puck2
     length = 20.0 * rc                                 # ~80 s at 0.03 m/s

@@ -102,3 +102,17 @@ def test_timeline_only_where_every_ground_truth_was_recorded():
     tl = timeline(run)
     assert tl.t[-1] == pytest.approx(30.0)
     assert np.nanmax(metrics.slot_errors(tl, [SLOT])) < 1e-9
+
+
+def test_slot_error_follows_the_leader_heading():
+    """Eq. 3.6 - 3.7: the slot (l, phi) turns with the leader. Leader heading +y (90 deg), slot
+    (1 m, 135 deg): 1 m at 225 deg in the world, behind and to the right of the leader."""
+    run = make_run()
+    t = run.ground_truth['robot0'].t
+    zero, h = np.zeros_like(t), math.sqrt(0.5)
+    run.ground_truth['robot0'] = Track(t, zero, 0.1 * t, np.full_like(t, math.pi / 2), zero, zero)
+    run.ground_truth['robot1'] = Track(t, np.full_like(t, -h + 0.3), 0.1 * t - h, zero, zero,
+                                       zero)
+    err = metrics.slot_errors(timeline(run), [Slot(1.0, math.radians(135))])
+    assert np.nanmin(err[1]) == pytest.approx(0.3, abs=1e-12)
+    assert np.nanmax(err[1]) == pytest.approx(0.3, abs=1e-12)

@@ -6,7 +6,7 @@ import pytest
 
 from formation_control.angles import wrap_angle
 from formation_control.posture import (LeaderState, LeaderStateFilter, desired_posture,
-                                       slot_position, unicycle_step)
+                                       slot_position)
 from formation_control.trajectories import Circle, Lemniscate
 
 S4_CIRCLE = Circle((0.0, 0.0), 4.0, 180.0)
@@ -157,18 +157,14 @@ def test_degenerate_slot_keeps_leader_heading():
         assert math.isfinite(val)
 
 
-def test_unicycle_step_is_exact():
-    x, y, th = unicycle_step(0.0, 0.0, 0.0, 1.0, math.pi / 2, 1.0)    # quarter circle r 2/pi
-    r = 2 / math.pi
-    assert (x, y, th) == pytest.approx((r, r, math.pi / 2), abs=1e-12)
-    small = unicycle_step(1.0, 1.0, 0.2, 0.5, 1e-9, 2.0)
-    assert small == pytest.approx((1.0 + math.cos(0.2), 1.0 + math.sin(0.2), 0.2 + 2e-9),
-                                  abs=1e-9)
-    # small turn rates (both sides of sinc's series switch-over) match the closed form
-    for w in (1.99e-4, 2.01e-4, 1e-6, -0.5e-6):
-        x, y, th = unicycle_step(0.0, 0.0, 0.0, 1.0, w, 1.0)
-        assert x == pytest.approx(math.sin(w) / w, abs=1e-14)
-        assert y == pytest.approx(2 * math.sin(w / 2) ** 2 / w, abs=1e-14)
+def test_slot_position_of_arrays_matches_floats():
+    """metrics.slot_errors evaluates eq. 3.6 - 3.7 on arrays of leader poses."""
+    xl, yl = np.array([0.0, 1.0, -2.0]), np.array([0.5, -1.0, 3.0])
+    thl = np.array([0.0, 2.0, -3.0])
+    xs, ys = slot_position((xl, yl, thl), 0.7, math.radians(210))
+    for k in range(3):
+        assert (xs[k], ys[k]) == pytest.approx(
+            slot_position((xl[k], yl[k], thl[k]), 0.7, math.radians(210)), abs=1e-15)
 
 
 # --- leader-state filter ---------------------------------------------------------------------

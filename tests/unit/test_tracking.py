@@ -2,10 +2,11 @@
 import itertools
 import math
 
+import numpy as np
 import pytest
 
-from formation_control.tracking import (Reference, TrackingController, sinc,
-                                        tracking_errors)
+from formation_control.kinematics import sinc
+from formation_control.tracking import Reference, TrackingController, tracking_errors
 from formation_control.trajectories import Circle, Lemniscate, reference_from_derivatives
 
 DT = 0.05       # [s] control period (zero-order hold)
@@ -53,6 +54,9 @@ def test_sinc_is_continuous_and_accurate_at_zero():
     assert abs(sinc(1e-4 * (1 - 1e-12)) - sinc(1e-4 * (1 + 1e-12))) < 1e-15
     assert sinc(math.pi) == pytest.approx(0.0, abs=1e-15)
     assert sinc(math.pi / 2) == pytest.approx(2 / math.pi)
+    # the array form (the simulator's) is the same function, element by element
+    es = np.array([0.0, 1e-12, 9.99e-5, 1e-4, -1.01e-4, 0.3, -math.pi / 2, math.pi])
+    assert list(sinc(es)) == pytest.approx([sinc(float(e)) for e in es], rel=1e-15, abs=1e-16)
 
 
 def test_tracking_errors_robot_frame_and_wrapping():

@@ -6,7 +6,11 @@ import sys
 import numpy as np
 import pytest
 
-from formation_control.kinematics import integrate_unicycle, saturate_wheels
+from formation_control import profiles
+from formation_control.formation_controller import FormationController
+from formation_control.kinematics import (integrate_unicycle, saturate_unicycle, saturate_wheels,
+                                          unicycle_from_wheels, wheels_from_unicycle)
+from formation_control.limit_cycle import LimitCycleAvoider
 from formation_control.profiles import get_profile, load_profiles
 from formation_sim.world import DiscObstacle, WheelNoise, World
 
@@ -26,6 +30,41 @@ def test_integration_of_a_straight_segment_and_arrays():
     x, y, th = integrate_unicycle(np.zeros(3), np.zeros(3), np.array([0.0, math.pi / 2, 1.0]),
                                   np.array([1.0, 1.0, 0.0]), np.zeros(3), 2.0)
     assert np.allclose(x, [2.0, 0.0, 0.0]) and np.allclose(y, [0.0, 2.0, 0.0])
+
+
+def test_integration_is_exact_for_floats_and_small_turn_rates():
+    x, y, th = integrate_unicycle(0.0, 0.0, 0.0, 1.0, math.pi / 2, 1.0)   # quarter circle r 2/pi
+    r = 2 / math.pi
+    assert (x, y, th) == pytest.approx((r, r, math.pi / 2), abs=1e-12)
+    small = integrate_unicycle(1.0, 1.0, 0.2, 0.5, 1e-9, 2.0)
+    assert small == pytest.approx((1.0 + math.cos(0.2), 1.0 + math.sin(0.2), 0.2 + 2e-9),
+                                  abs=1e-9)
+    # small turn rates (both sides of sinc's series switch-over) match the closed form
+    for w in (1.99e-4, 2.01e-4, 1e-6, -0.5e-6):
+        x, y, th = integrate_unicycle(0.0, 0.0, 0.0, 1.0, w, 1.0)
+        assert x == pytest.approx(math.sin(w) / w, abs=1e-14)
+        assert y == pytest.approx(2 * math.sin(w / 2) ** 2 / w, abs=1e-14)
+    # the heading comes back wrapped to (-pi, pi]
+    assert integrate_unicycle(0.0, 0.0, 3.0, 0.0, 1.0, 1.0)[2] == pytest.approx(4.0 - 2 * math.pi)
+
+
+def test_float_and_array_forms_agree():
+    """One formula for the controllers (floats) and the simulator (arrays)."""
+    rng = np.random.default_rng(0)
+    x, y, th, v = (rng.uniform(-3, 3, 50) for _ in range(4))
+    w = np.concatenate([rng.uniform(-5, 5, 45), [0.0, 1e-9, -1e-6, 1.5e-2, -2e-2]])
+    got = integrate_unicycle(x, y, th, v, w, 0.01)
+    for k in range(len(x)):
+        one = integrate_unicycle(float(x[k]), float(y[k]), float(th[k]), float(v[k]),
+                                 float(w[k]), 0.01)
+        assert [a[k] for a in got] == pytest.approx(one, abs=1e-14)
+    r, l = wheels_from_unicycle(v, w, 0.16)
+    vb, wb = unicycle_from_wheels(r, l, 0.16)
+    assert np.allclose(vb, v, atol=1e-15) and np.allclose(wb, w, atol=1e-13)
+    rs, ls = saturate_wheels(r, l, 0.3)
+    for k in range(len(x)):
+        vs, ws = saturate_unicycle(float(v[k]), float(w[k]), 0.16, 0.3)
+        assert wheels_from_unicycle(vs, ws, 0.16) == pytest.approx((rs[k], ls[k]), abs=1e-15)
 
 
 def test_euler_would_miss_the_arc_by_far_more():
@@ -53,6 +92,45 @@ def test_profile_file_rejects_unknown_keys(tmp_path):
     p = tmp_path / 'bad.yaml'
     p.write_text('x: {radius: 1, axle: 1, wheel_diameter: 1, wheel_limit: 1, colour: red}\n')
     with pytest.raises(ValueError, match='colour'):
+        load_profiles(str(p))
+
+
+GOOD = 'radius: 1, axle: 1, wheel_diameter: 1, wheel_limit: 1'
+GAINS = 'gains: {eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4}'
+
+
+def test_default_gains_come_from_the_profiles_file(tmp_path, monkeypatch):
+    g = get_profile('generic').gains
+    assert g == {'eps': 0.9, 'b': 2.0, 'k': 1.8, 'v_avoid': 0.25}          # thesis simulations
+    assert get_profile('epuck2').gains == {'eps': 0.9, 'b': 10.0, 'k': 2.2, 'v_avoid': 0.03}
+    p = tmp_path / 'profiles.yaml'
+    p.write_text('generic: {%s, %s}\n' % (GOOD, GAINS))
+    monkeypatch.setattr(profiles, '_CACHE', {})
+    monkeypatch.setattr(profiles, 'load_profiles', lambda path=str(p): load_profiles(path))
+    other = get_profile('generic')
+    c = FormationController(other, None, [])
+    assert (c.tracker.eps, c.tracker.b, c.avoider.k, c.avoider.v_nominal) == (0.5, 7.0, 1.1, 0.4)
+    a = LimitCycleAvoider.for_profile(other)
+    assert (a.k, a.v_nominal) == (1.1, 0.4)
+    # a scenario's controller: keys still override the profile's
+    c = FormationController(other, None, [], {'eps': 0.8, 'v_avoid': 0.2})
+    assert (c.tracker.eps, c.tracker.b, c.avoider.v_nominal) == (0.8, 7.0, 0.2)
+
+
+@pytest.mark.parametrize('gains, match', [
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, kp: 3}', r"unknown gain key\(s\) \['kp'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1}', r"missing gain key\(s\) \['v_avoid'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: -1}', 'v_avoid: expected a finite number > 0'),
+    ('[0.9, 2]', 'expected a mapping'),
+])
+def test_profile_file_rejects_bad_gains_naming_file_and_key(tmp_path, gains, match):
+    p = tmp_path / 'bad.yaml'
+    p.write_text('x: {%s, gains: %s}\n' % (GOOD, gains))
+    with pytest.raises(ValueError, match=match) as e:
+        load_profiles(str(p))
+    assert str(p) in str(e.value) and "profile 'x'" in str(e.value)
+    p.write_text('x: {%s}\n' % GOOD)
+    with pytest.raises(ValueError, match='missing key gains'):
         load_profiles(str(p))
 
 

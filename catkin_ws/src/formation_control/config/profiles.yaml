@@ -1,7 +1,11 @@
-# Robot profiles: the one source of truth for robot geometry and limits (SI units, REP 103).
-# Loaded by formation_control.profiles; used by the simulator and the controllers alike.
+# Robot profiles: the one source of truth for robot geometry, limits and default controller
+# gains (SI units, REP 103). Loaded by formation_control.profiles; used by the simulator and the
+# controllers alike.
+# gains: the defaults of a scenario's `controller:` keys of the same names (a scenario overrides
+# them): eps, b of the tracking controller (eq. 3.12; b [1/m^2]), k the limit-cycle orientation
+# gain [1/s] (eq. 3.16), v_avoid the nominal speed on a limit cycle [m/s].
 epuck2:
-  # ../shared/reference/epuck2_wifi_protocol.md section 2 (e-puck.org, firmware motors.h).
+  # e-puck.org mechanics page, the e-puck2 firmware (motors.h) and GCtronic's ROS driver.
   radius: 0.035               # body radius [m] (GCtronic driver ROBOT_RADIUS)
   wheel_diameter: 0.041       # [m]
   axle: 0.053                 # wheel separation [m]
@@ -9,10 +13,26 @@ epuck2:
   wheel_limit_steps: 1000     # nominal wheel speed limit [steps/s] (1 rev/s)
   wheel_clamp_steps: 1100     # the firmware's clamp MOTOR_SPEED_LIMIT [steps/s]
   accel_limit: null           # wheel acceleration limit [m/s^2]; null = none
+  gains:                      # the thesis's experiments (e-puck2): eps 0.9, b 10, k 2.2
+    eps: 0.9
+    b: 10.0
+    k: 2.2
+    # 2x the E-scenario reference of 0.014 m/s and 1.4x its fastest slot, ~23 % of the
+    # 0.129 m/s wheel limit, leaving room to turn
+    v_avoid: 0.03
 generic:
-  # thesis_model.md section 7: a TurtleBot3-sized robot with headroom.
+  # The thesis does not name its simulated robot; its 4 m circles need 0.14-0.18 m/s on the
+  # slots and more to catch up after a failure: a TurtleBot3-sized robot with headroom.
   radius: 0.105
   wheel_diameter: 0.066
   axle: 0.16
   wheel_limit: 0.30           # wheel speed limit [m/s]
   accel_limit: null
+  gains:                      # the thesis's simulations: eps 0.9, b 2, k 1.8
+    eps: 0.9
+    b: 2.0
+    k: 1.8
+    # above the reference's 0.14-0.18 m/s so that an avoiding robot that fell behind loses no
+    # more ground (a kinematic prototype re-formed S4 with it); on the cycle around a 0.14 m
+    # obstacle the outer wheel then runs at the 0.30 m/s limit
+    v_avoid: 0.25

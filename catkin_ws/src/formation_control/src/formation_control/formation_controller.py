@@ -17,14 +17,12 @@ and the contact guard (``safety``, not in the thesis) bounds the speed of closin
 from dataclasses import dataclass
 from typing import Optional
 
+from formation_control.kinematics import integrate_unicycle
 from formation_control.limit_cycle import LimitCycleAvoider
-from formation_control.posture import LeaderState, LeaderStateFilter, desired_posture, unicycle_step
+from formation_control.posture import LeaderState, LeaderStateFilter, desired_posture
 from formation_control.safety import BRAKE_GAIN, STOP_GAP, guard
 from formation_control.tracking import TrackingController, tracking_errors
 
-# Thesis gains per profile: simulations eps 0.9, b 2, k 1.8; experiments eps 0.9, b 10, k 2.2.
-DEFAULT_GAINS = {'generic': {'eps': 0.9, 'b': 2.0, 'k': 1.8},
-                 'epuck2': {'eps': 0.9, 'b': 10.0, 'k': 2.2}}
 LEADER_STATE_TIMEOUT = 1.0   # [s] a follower waits when the leader's state is older
 
 
@@ -48,12 +46,13 @@ class FormationController:
     profile : profiles.RobotProfile
     trajectory : object with ``sample(t) -> Reference`` (``trajectories``)
     slots : list of scenario.Slot, role order (role 1 first)
-    gains : dict with eps, b, k and optionally delta, eps_c, hysteresis, v_avoid,
-        literal_avoidance (see README "Scenario files")
+    gains : dict of a scenario's ``controller:`` keys (eps, b, k, v_avoid, delta, eps_c,
+        hysteresis, literal_avoidance, stop_gap, brake_gain; README "Scenario files"); eps, b,
+        k and v_avoid default to the profile's ``gains`` (config/profiles.yaml)
     """
 
     def __init__(self, profile, trajectory, slots, gains=None):
-        g = dict(DEFAULT_GAINS.get(profile.name, DEFAULT_GAINS['generic']))
+        g = dict(profile.gains)
         g.update(gains or {})
         self.profile = profile
         self.trajectory = trajectory
@@ -81,7 +80,8 @@ class FormationController:
         if dt < -LEADER_STATE_TIMEOUT or dt > LEADER_STATE_TIMEOUT:
             return None
         if dt:
-            x, y, th = unicycle_step(leader.x, leader.y, leader.theta, leader.v, leader.w, dt)
+            x, y, th = integrate_unicycle(leader.x, leader.y, leader.theta, leader.v, leader.w,
+                                          dt)
             leader = LeaderState(x, y, th, leader.v + leader.v_dot * dt,
                                  leader.w + leader.w_dot * dt, leader.v_dot, leader.w_dot)
         s = self.slots[role - 1]

@@ -18,7 +18,7 @@ Two field forms (``limit_cycle_field``)
   (g = 1 is the thesis). The ratio radial/tangential is (Rc^2 - r^2) [m^2] against 1: the field is
   not scale-free. At the thesis's test radius Rc = 1 m it converges; with Rc = 0.1 - 0.4 m the
   radial term is 1e-3 - 1e-1, the field is nearly tangent everywhere and a robot keeps orbiting
-  near the radius where it entered (thesis_model.md section 7): at the e-puck2 scale the
+  near the radius where it entered (docs/thesis_model.md section 7): at the e-puck2 scale the
   approach time constant is ~80 s.
 * ``'normalised'`` (default): xs' = s ys + g xs (1 - r^2 / Rc^2), ys' = -s xs + g ys (1 - r^2/Rc^2).
   The radial/tangential ratio g (1 - rho^2), rho = r / Rc, is dimensionless, so the phase portrait
@@ -43,7 +43,7 @@ ones (sgn 0 = +1); the record is cleared when the robot leaves Ri. The field for
 'printed' in this mode.
 
 The default (``literal=False``) keeps the field, the orientation control, the region Ri and the
-cycle Rc, and changes the decisions (thesis_model.md section 7, last note):
+cycle Rc, and changes the decisions (docs/thesis_model.md section 7, last note):
 
 * Capture (only when the obstacle matters): obstacle j captures the robot when Dj <= Ri AND the
   robot is closing on it AND its predicted path (an arc from the robot's pose with the
@@ -75,7 +75,7 @@ cycle Rc, and changes the decisions (thesis_model.md section 7, last note):
 * Hysteresis: a released obstacle is disarmed until the robot leaves Ri + h (h = ``hysteresis``,
   default delta / 2). A disarmed obstacle recaptures only as a safety net, inside Rc, when the
   predicted path enters the bare collision disc Ro + Rr, or inside Rk while closing. This removes
-  the chatter at Dj = Ri between Algorithms 1 and 2 (thesis_model.md section 7).
+  the chatter at Dj = Ri between Algorithms 1 and 2 (docs/thesis_model.md section 7).
 * Speed: v_nominal is above the reference's speed (generic 0.25 m/s against 0.14 - 0.18 m/s)
   so an avoiding robot that fell behind loses no more ground. It is paced (``pace``, default
   on): while the robot is ahead of its reference along the reference's direction by lead [m],
@@ -85,16 +85,15 @@ cycle Rc, and changes the decisions (thesis_model.md section 7, last note):
   ``pace=False``; thd' is computed at the commanded v either way. The caller saturates (v, w)
   with the wheel limits (``RobotProfile.saturate``, which keeps the curvature).
 
-Defaults per profile (``LimitCycleAvoider.for_profile``; scale with the robot radius Rr)
---------------------------------------------------------------------------------------
-delta = 2 Rr (generic 0.21 m, as the measured prototype's 0.2 m that kept every pair >= 0.28 m
-apart; e-puck2 0.07 m), eps_c = delta / 4 (the cycle sits 0.75 delta outside contact, the entry
-at Ri is eps_c outside the cycle), clear_margin = delta / 2 (Rk halfway between contact and
-Ri), hysteresis = delta / 2; k = 1.8 (simulations, generic) and 2.2 (experiments, e-puck2);
-v_nominal 0.25 m/s (generic, as the prototype; on the cycle around a 0.14 m obstacle the outer
-wheel then runs at the 0.30 m/s limit) and 0.03 m/s (e-puck2: 2x the E-scenario reference of
-0.014 m/s and 1.4x its fastest slot, ~23 % of the 0.129 m/s wheel limit, leaving room to turn).
-The field gain g = 1, pace_min = 0.2, heading_tol_deg = 75.
+Defaults per profile (``LimitCycleAvoider.for_profile``)
+-------------------------------------------------------
+k and v_nominal: the profile's gains k and v_avoid (``config/profiles.yaml``, with their
+reasons: the thesis's k = 1.8 in simulations and 2.2 in experiments). The radii scale with the
+robot radius Rr: delta = 2 Rr (generic 0.21 m, as the measured prototype's 0.2 m that kept every
+pair >= 0.28 m apart; e-puck2 0.07 m), eps_c = delta / 4 (the cycle sits 0.75 delta outside
+contact, the entry at Ri is eps_c outside the cycle), clear_margin = delta / 2 (Rk halfway
+between contact and Ri), hysteresis = delta / 2. The field gain g = 1, pace_min = 0.2,
+heading_tol_deg = 75.
 
 Lengths [m], speeds [m/s], angles [rad] unless a name ends in ``_deg``; REP 103. No ROS import.
 """
@@ -103,9 +102,9 @@ from dataclasses import dataclass
 from typing import Iterable, Optional, Tuple
 
 from .angles import wrap_angle
+from .kinematics import integrate_unicycle
 
 K_SIMULATION = 1.8          # orientation gain k of the thesis's simulations [1/s]
-K_EXPERIMENT = 2.2          # orientation gain k of the thesis's experiments [1/s]
 FORMS = ('normalised', 'printed')
 KINDS = ('static', 'robot', 'failed')
 MODES = ('tracking', 'avoiding')
@@ -118,10 +117,6 @@ HYSTERESIS_PER_DELTA = 0.5   # h = delta / 2
 HEADING_TOL_DEG = 75.0       # release: heading within this of the bearing to the reference [deg]
 TIE_PER_RC = 0.1             # direction choice: |offset of T| below 0.1 Rc counts as a tie
 PACE_MIN = 0.2               # pacing: the orbit speed never drops below 0.2 v_nominal
-PROFILE_DEFAULTS = {         # v_nominal [m/s], k [1/s]
-    'generic': {'v_nominal': 0.25, 'k': K_SIMULATION},
-    'epuck2': {'v_nominal': 0.03, 'k': K_EXPERIMENT},
-}
 _TINY = 1e-12
 
 
@@ -272,12 +267,9 @@ def _segment_distance(ax, ay, bx, by, ox, oy):
 
 
 def _arc_point(x, y, th, kappa, length):
-    """Pose after ``length`` [m] along an arc of curvature kappa [1/m] from (x, y, th)."""
-    dth = kappa * length
-    if abs(dth) < 1e-9:
-        return x + length * math.cos(th), y + length * math.sin(th), th
-    return (x + (math.sin(th + dth) - math.sin(th)) / kappa,
-            y - (math.cos(th + dth) - math.cos(th)) / kappa, th + dth)
+    """Pose after ``length`` [m] along an arc of curvature kappa [1/m] from (x, y, th): the
+    unicycle's exact arc (eq. 3.2) with v dt = length, w dt = kappa length."""
+    return integrate_unicycle(x, y, th, length, kappa * length, 1.0)
 
 
 def _arc_distance(x, y, th, kappa, length, ox, oy):
@@ -428,15 +420,13 @@ class LimitCycleAvoider:
     def for_profile(cls, profile, **overrides):
         """An avoider with the defaults for a ``profiles.RobotProfile`` (module docstring).
 
-        delta = 2 Rr, eps_c = delta / 4, hysteresis = clear_margin = delta / 2, v_nominal, k from
-        ``PROFILE_DEFAULTS`` (unknown profile names: v_nominal = 0.8 wheel_limit, k = 1.8).
-        Any constructor argument may be overridden.
+        delta = 2 Rr, eps_c = delta / 4, hysteresis = clear_margin = delta / 2; k and v_nominal
+        the profile's gains k and v_avoid (``config/profiles.yaml``). Any constructor argument
+        may be overridden.
         """
-        base = PROFILE_DEFAULTS.get(profile.name,
-                                    {'v_nominal': 0.8 * profile.wheel_limit, 'k': K_SIMULATION})
         delta = overrides.pop('delta', DELTA_PER_RADIUS * profile.radius)
-        params = dict(base, eps_c=EPS_C_PER_DELTA * delta,
-                      hysteresis=HYSTERESIS_PER_DELTA * delta)
+        params = dict(k=profile.gains['k'], v_nominal=profile.gains['v_avoid'],
+                      eps_c=EPS_C_PER_DELTA * delta, hysteresis=HYSTERESIS_PER_DELTA * delta)
         params.update(overrides)
         return cls(profile.radius, delta, **params)
 

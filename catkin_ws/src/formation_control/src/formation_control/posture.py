@@ -8,9 +8,9 @@ Follower i keeps the offset (l, phi) from the leader's pose (xl, yl, thl):
     vd = +-sqrt(xd'^2 + yd'^2)                                    (eq. 3.10)
     wd = (xd' yd'' - yd' xd'') / (xd'^2 + yd'^2)                  (eq. 3.11, corrected)
 
-Correction: eq. 3.11 prints "+" between the two products; the curvature formula has "-"
-(thesis_model.md section 3). The derivatives are analytic, from the leader's unicycle model
-(eq. 3.2) with psi = phi + thl, C = cos psi, S = sin psi, c = cos thl, s = sin thl:
+Correction: eq. 3.11 prints "+" between the two products, a typo: the curvature formula has "-".
+The derivatives are analytic, from the leader's unicycle model (eq. 3.2) with psi = phi + thl,
+C = cos psi, S = sin psi, c = cos thl, s = sin thl:
 
     xd'   = vl c - l wl S                     yd'   = vl s + l wl C
     xd''  = vl' c - vl wl s - l wl' S - l wl^2 C
@@ -25,13 +25,13 @@ The follower then runs the tracking controller (eq. 3.12, ``tracking.py``) on th
 
 The thesis's experiments show non-smooth generated trajectories (its Fig. 4.15) because the
 leader's measured pose is noisy; :class:`LeaderStateFilter` produces the smooth leader state
-(pose, v, w, v', w') from a model, not from raw finite differences (thesis_model.md section 3).
+(pose, v, w, v', w') from a model, not from raw finite differences of a noisy pose.
 """
 import math
 from dataclasses import dataclass
 
 from .angles import wrap_angle
-from .tracking import sinc
+from .kinematics import cos_sin, integrate_unicycle
 from .trajectories import Reference, reference_from_derivatives
 
 DEGENERATE_SPEED = 1e-9     # [m/s] below this |(xd', yd')| the desired heading is undefined
@@ -62,9 +62,11 @@ class LeaderState:
 
 
 def slot_position(leader_pose, l, phi):
-    """Slot position (xd [m], yd [m]) for offset (l [m], phi [rad]) (eq. 3.6 - 3.7)."""
+    """Slot position (xd [m], yd [m]) for offset (l [m], phi [rad]) from the leader's pose
+    (xl, yl, thl) (eq. 3.6 - 3.7); floats, or arrays of leader poses."""
     xl, yl, thl = leader_pose
-    return xl + l * math.cos(phi + thl), yl + l * math.sin(phi + thl)
+    c, s = cos_sin(phi + thl)
+    return xl + l * c, yl + l * s
 
 
 def slot_derivatives(leader, l, phi):
@@ -125,18 +127,6 @@ def desired_posture(leader, l, phi, reverse=False):
     if math.hypot(d1[0], d1[1]) < DEGENERATE_SPEED:
         return Reference(xd, yd, wrap_angle(leader.theta), 0.0, 0.0, 0.0, 0.0)
     return reference_from_derivatives(xd, yd, d1, d2, d3, reverse=reverse)
-
-
-def unicycle_step(x, y, theta, v, w, dt):
-    """Exact unicycle motion (eq. 3.2) over dt [s] with constant v [m/s], w [rad/s].
-
-    The robot moves along the chord of its arc: length v dt sinc(w dt / 2) in the direction
-    theta + w dt / 2. This form is exact and has no 1/w cancellation when w is small.
-    """
-    half = 0.5 * w * dt
-    chord = v * dt * sinc(half)
-    mid = theta + half
-    return x + chord * math.cos(mid), y + chord * math.sin(mid), theta + 2.0 * half
 
 
 def _finite(name, val):
@@ -289,7 +279,7 @@ class LeaderStateFilter:
 
         # 1. prediction, constant turn rate over dt
         v_p, w_p = uv + self._dv, uw + self._dw
-        xp, yp, thp = unicycle_step(prev.x, prev.y, prev.theta, v_p, w_p, dt)
+        xp, yp, thp = integrate_unicycle(prev.x, prev.y, prev.theta, v_p, w_p, dt)
 
         # 2. correction: alpha-beta on the along-track position and on the heading
         a_p, b_p = self._gains(dt, self.tau_pos)

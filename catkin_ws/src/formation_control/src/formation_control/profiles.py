@@ -1,17 +1,24 @@
-"""Robot profiles: geometry and wheel limits, from ``config/profiles.yaml`` (the one source).
+"""Robot profiles: geometry, wheel limits and default gains, from ``config/profiles.yaml``
+(the one source).
 
-Differential drive (thesis eq. 3.2): v = (vR + vL) / 2, w = (vR - vL) / L, with wheel rim
-speeds vR, vL [m/s] and axle length L [m]. Commands are saturated by scaling both wheels by the
-same factor, which keeps the path curvature w / v (thesis_model.md section 1).
+Differential drive (thesis eq. 3.2, ``kinematics``): v = (vR + vL) / 2, w = (vR - vL) / L, with
+wheel rim speeds vR, vL [m/s] and axle length L [m]. Commands are saturated by scaling both
+wheels by the same factor, which keeps the path curvature w / v.
+
+``gains``: the controllers' defaults for the robot type, under the names of a scenario's
+``controller:`` keys: eps, b (tracking, eq. 3.12), k (limit-cycle orientation gain, eq. 3.16),
+v_avoid (nominal speed on a limit cycle [m/s]). A scenario's ``controller:`` overrides them.
 """
 import math
-from dataclasses import dataclass
-from typing import Optional
+from dataclasses import dataclass, field
+from typing import Dict, Optional
 
 import yaml
 
+from formation_control import kinematics
 from formation_control.paths import PROFILES_FILE
 
+GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid')
 
 
 @dataclass(frozen=True)
@@ -25,6 +32,7 @@ class RobotProfile:
     wheel_clamp: float      # hard clamp applied by the hardware (>= wheel_limit)
     accel_limit: Optional[float] = None
     steps_per_rev: Optional[int] = None   # stepper robots: motor steps per wheel turn
+    gains: Dict[str, float] = field(default_factory=dict, hash=False)  # GAIN_KEYS -> default
 
     @property
     def max_v(self):
@@ -34,7 +42,7 @@ class RobotProfile:
     @property
     def max_w(self):
         """Largest turn rate on the spot [rad/s]."""
-        return 2.0 * self.wheel_limit / self.axle
+        return self.unicycle(self.wheel_limit, -self.wheel_limit)[1]
 
     @property
     def metres_per_step(self):
@@ -42,30 +50,45 @@ class RobotProfile:
         return 2.0 * math.pi * self.wheel_radius / self.steps_per_rev
 
     def wheels(self, v, w):
-        """(right, left) rim speeds [m/s] for a unicycle command (eq. 3.2 inverted)."""
-        half = 0.5 * w * self.axle
-        return v + half, v - half
+        """(right, left) rim speeds [m/s] for a unicycle command (eq. 3.2 inverted); floats or
+        arrays."""
+        return kinematics.wheels_from_unicycle(v, w, self.axle)
 
     def unicycle(self, right, left):
-        """(v, w) from rim speeds [m/s] (eq. 3.2)."""
-        return 0.5 * (right + left), (right - left) / self.axle
+        """(v, w) from rim speeds [m/s] (eq. 3.2); floats or arrays."""
+        return kinematics.unicycle_from_wheels(right, left, self.axle)
 
     def saturate(self, v, w, limit=None):
         """Scale (v, w) so that neither wheel exceeds ``limit`` (default: ``wheel_limit``).
 
         Both wheels are scaled by one factor, so the curvature w / v is kept.
         """
-        limit = self.wheel_limit if limit is None else limit
-        right, left = self.wheels(v, w)
-        peak = max(abs(right), abs(left))
-        if peak <= limit:
-            return v, w
-        s = limit / peak
-        return v * s, w * s
+        return kinematics.saturate_unicycle(v, w, self.axle,
+                                            self.wheel_limit if limit is None else limit)
 
 
 _ALLOWED = {'radius', 'wheel_diameter', 'axle', 'wheel_limit', 'steps_per_rev',
-            'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit'}
+            'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit', 'gains'}
+
+
+def _gains(name, g, source):
+    """The profile's ``gains`` mapping, checked: exactly GAIN_KEYS, each a finite number > 0."""
+    where = '%s: profile %r: gains' % (source, name)
+    if not isinstance(g, dict):
+        raise ValueError('%s: expected a mapping of %s, got %r' % (where, ', '.join(GAIN_KEYS), g))
+    unknown = sorted(set(g) - set(GAIN_KEYS))
+    if unknown:
+        raise ValueError('%s: unknown gain key(s) %s; allowed: %s'
+                         % (where, unknown, list(GAIN_KEYS)))
+    missing = [k for k in GAIN_KEYS if k not in g]
+    if missing:
+        raise ValueError('%s: missing gain key(s) %s' % (where, missing))
+    for k in GAIN_KEYS:
+        val = g[k]
+        if isinstance(val, bool) or not isinstance(val, (int, float)) \
+                or not math.isfinite(val) or val <= 0.0:
+            raise ValueError('%s.%s: expected a finite number > 0, got %r' % (where, k, val))
+    return {k: float(g[k]) for k in GAIN_KEYS}
 
 
 def _from_dict(name, d, source):
@@ -73,6 +96,10 @@ def _from_dict(name, d, source):
     if unknown:
         raise ValueError('%s: profile %r: unknown key(s) %s; allowed: %s'
                          % (source, name, sorted(unknown), sorted(_ALLOWED)))
+    if 'gains' not in d:
+        raise ValueError('%s: profile %r: missing key gains (the controllers\' defaults: %s)'
+                         % (source, name, ', '.join(GAIN_KEYS)))
+    gains = _gains(name, d['gains'], source)
     try:
         wheel_radius = 0.5 * float(d['wheel_diameter'])
         steps = d.get('steps_per_rev')
@@ -86,7 +113,7 @@ def _from_dict(name, d, source):
         return RobotProfile(name=name, radius=float(d['radius']), wheel_radius=wheel_radius,
                             axle=float(d['axle']), wheel_limit=limit, wheel_clamp=clamp,
                             accel_limit=d.get('accel_limit'),
-                            steps_per_rev=int(steps) if steps else None)
+                            steps_per_rev=int(steps) if steps else None, gains=gains)
     except KeyError as e:
         raise ValueError('%s: profile %r: missing key %s' % (source, name, e)) from None
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
 from formation_control.paths import DEFAULT_SCENARIO, FORMATIONS_FILE, SCENARIO_DIR  # noqa: F401
-from formation_control.posture import LeaderState, desired_posture
+from formation_control.posture import LeaderState, desired_posture, slot_position
 from formation_control.profiles import get_profile
 from formation_control.schema import ScenarioError, check_keys, fail, load_yaml, number  # noqa: F401 (ScenarioError re-exported)
 from formation_control.trajectories import make_trajectory
@@ -129,8 +129,8 @@ def _parse_slots(source, formation, profile, formations_file=None):
                 fail(source, skey, 'missing field %r' % req, 'give both l [m] and phi_deg [deg]')
         slots.append(Slot(number(source, skey + '.l', s['l'], positive=True),
                           math.radians(number(source, skey + '.phi_deg', s['phi_deg']))))
-    # Slots (and the leader at the origin) must leave room for the robots' bodies.
-    pts = [(0.0, 0.0)] + [(s.l * math.cos(s.phi), s.l * math.sin(s.phi)) for s in slots]
+    # Slots (and the leader at the origin, heading +x) must leave room for the robots' bodies.
+    pts = [(0.0, 0.0)] + [slot_position((0.0, 0.0, 0.0), s.l, s.phi) for s in slots]
     need = 2.0 * profile.radius + SLOT_MARGIN
     for i in range(len(pts)):
         for j in range(i + 1, len(pts)):

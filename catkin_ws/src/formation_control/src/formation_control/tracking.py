@@ -9,7 +9,7 @@ followers (eq. 3.12):
     w = wr + ky ey sinc(eth) + kth eth
     a = sqrt(wr^2 + b vr^2),  kx = kth = 2 eps a,  ky = b vr
 
-Corrections to the printed thesis (reference/thesis_model.md, section 2):
+Corrections to the printed thesis:
 
 * eq. 3.5 prints a = sqrt(vr^2 + b wr^2) and eq. 3.12 prints sqrt(wd^2 + b vd^2); the
   controller's own gain is sqrt(wr^2 + b vr^2), used here for leader and followers alike.
@@ -23,33 +23,11 @@ a zero command (v, w) = (0, 0) rather than chasing a residual error with vanishi
 import math
 
 from .angles import wrap_angle
+from .kinematics import sinc
 from .trajectories import Reference  # noqa: F401  (re-exported for callers of the controller)
 
-SINC_TAYLOR = 1e-4      # [rad] below this |e|, sinc uses its Taylor series
 STOP_V = 1e-6           # [m/s] |vr| below this counts as stopped
 STOP_W = 1e-6           # [rad/s] |wr| below this counts as stopped
-
-
-def sinc(e):
-    """sin(e) / e, equal to 1 at e = 0, computed safely.
-
-    Parameters
-    ----------
-    e : float
-        Angle [rad].
-
-    Returns
-    -------
-    float
-        sin(e)/e; for |e| < 1e-4 the series 1 - e^2/6 + e^4/120 (error < 1e-20).
-
-    >>> sinc(0.0)
-    1.0
-    """
-    if abs(e) < SINC_TAYLOR:
-        e2 = e * e
-        return 1.0 - e2 / 6.0 + e2 * e2 / 120.0
-    return math.sin(e) / e
 
 
 def tracking_errors(pose, ref_pose):

@@ -1,4 +1,4 @@
-"""Metrics of a recorded run (INTERFACE.md "Scenarios", definitions), on arrays; no ROS.
+"""Metrics of a recorded run (docs/INTERFACE.md "Scenarios", definitions), on arrays; no ROS.
 
 * slot error: distance from a follower's ground-truth position to its slot computed from the
   current leader's ground-truth pose and the slot (l, phi) (eq. 3.6);
@@ -6,11 +6,13 @@
 * min distance: between robot centres, failed robots included;
 * re-formed: every follower within 5 cm of its slot for 5 s.
 Roles over time come from the robots' heartbeats and controller states (the role each robot
-acted on, INTERFACE.md); a robot whose reports stop (killed) has no role from then on.
+acted on, docs/INTERFACE.md); a robot whose reports stop (killed) has no role from then on.
 """
 import math
 
 import numpy as np
+
+from formation_control.posture import slot_position
 
 STALE = 3.0          # [s] a robot whose last report is older has no role (kills end a role at
                      # once, see Timeline; rosbag may lose ~2 s of reports on a loaded machine)
@@ -106,8 +108,7 @@ def slot_errors(tl, slots):
     for i in range(len(tl.robots)):
         for k, s in enumerate(slots, start=1):
             m = (tl.role[i] == k) & has_leader
-            sx = lx + s.l * np.cos(s.phi + lth)
-            sy = ly + s.l * np.sin(s.phi + lth)
+            sx, sy = slot_position((lx, ly, lth), s.l, s.phi)
             err[i, m] = np.hypot(tl.x[i] - sx, tl.y[i] - sy)[m]
     return err
 
@@ -179,7 +180,7 @@ def reformation_time(tl, slot_err, t_event):
 
 def detection_latency(run, robot, t_event):
     """Seconds from robot's last heartbeat at or before t_event to the first role table (by its
-    stamp) without it (INTERFACE.md); None if no such table was published. The robot's
+    stamp) without it (docs/INTERFACE.md); None if no such table was published. The robot's
     ControllerState, sent with each heartbeat, stands in for a heartbeat the bag lost."""
     beats = [t for t, r, _, _, _ in run.heartbeats if r == robot and t <= t_event + 1e-6]
     if robot in run.states:

@@ -3,11 +3,12 @@
 ``load_run`` reads the bag with the rosbag API (no master needed; the import is deferred so
 the rest of the core stays importable without ROS).
 """
-import math
 from dataclasses import dataclass, field
 from typing import Dict, List
 
 import numpy as np
+
+from formation_control.angles import yaw_from_quaternion
 
 
 @dataclass
@@ -44,10 +45,6 @@ class Run:
     heartbeats: List[tuple] = field(default_factory=list)   # (t, robot, role, epoch, health)
 
 
-def _yaw(q):
-    return 2.0 * math.atan2(q.z, q.w)
-
-
 def load_run(bag_path, robots):
     import rosbag
     gt = {r: [] for r in robots}
@@ -58,8 +55,10 @@ def load_run(bag_path, robots):
             parts = topic.strip('/').split('/')
             if len(parts) == 2 and parts[1] == 'ground_truth' and parts[0] in gt:
                 p, tw = msg.pose.pose, msg.twist.twist
+                q = p.orientation
                 gt[parts[0]].append((msg.header.stamp.to_sec(), p.position.x, p.position.y,
-                                     _yaw(p.orientation), tw.linear.x, tw.angular.z))
+                                     yaw_from_quaternion(q.x, q.y, q.z, q.w), tw.linear.x,
+                                     tw.angular.z))
             elif len(parts) == 3 and parts[1:] == ['controller', 'state'] and parts[0] in st:
                 st[parts[0]].append(msg)
             elif topic == '/team/roles':

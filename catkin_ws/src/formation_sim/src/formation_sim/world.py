@@ -3,9 +3,10 @@
 One column per robot. Each physics step (fixed ``dt`` of simulated time):
   1. command selection: a robot whose last command is older than ``cmd_timeout`` gets (0, 0)
      (per-robot watchdog, the rule the e-puck2 driver enforces), a frozen robot gets (0, 0);
-  2. wheels (eq. 3.2): rim speeds, per-wheel saturation at the profile's hard clamp keeping
-     curvature, optional acceleration limit, optional noise a = f (u + b) with a bias b per
-     robot and wheel and a random factor f per step (ARGoS's differential-steering model);
+  2. wheels (eq. 3.2, ``kinematics``): rim speeds, saturation at the profile's hard clamp
+     (both wheels scaled by one factor, keeping curvature), optional acceleration limit,
+     optional noise a = f (u + b) with a bias b per robot and wheel and a random factor f per
+     step (ARGoS's differential-steering model);
   3. exact arc integration (``kinematics.integrate_unicycle``);
   4. contact detection: robot-robot (distance < 2 Rr), robot-obstacle (< Ro + Rr) and arena
      bounds; each contact is reported once when it begins, and counted.
@@ -119,9 +120,7 @@ class World:
         """Advance one ``dt``; returns the contacts that began during the step."""
         p = self.profile
         cmd = self.commands_in_force()
-        half = 0.5 * p.axle * cmd[:, 1]
-        right, left = cmd[:, 0] + half, cmd[:, 0] - half
-        right, left = saturate_wheels(right, left, p.wheel_clamp)
+        right, left = saturate_wheels(*p.wheels(cmd[:, 0], cmd[:, 1]), p.wheel_clamp)
         if self.accel_limit:
             dv = self.accel_limit * self.dt
             right = np.clip(right, self.wheels[:, 0] - dv, self.wheels[:, 0] + dv)
@@ -135,8 +134,7 @@ class World:
             noisy = f * (np.stack([right, left], axis=1) + bias)
             right = np.where(moving, noisy[:, 0], right)
             left = np.where(moving, noisy[:, 1], left)
-        v = 0.5 * (right + left)
-        w = (right - left) / p.axle
+        v, w = p.unicycle(right, left)
         self.applied[:, 0], self.applied[:, 1] = v, w
         x, y, th = integrate_unicycle(self.pose[:, 0], self.pose[:, 1], self.pose[:, 2],
                                       v, w, self.dt)
