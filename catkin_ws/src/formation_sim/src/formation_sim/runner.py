@@ -1,0 +1,266 @@
+"""Runs a scenario's processes (talks to ROS): its own ROS master on a free port, ``rosbag
+record`` and ``launch/team.launch`` with simulated time held at 0; time resumes once every robot's
+controller is up, and is paused around each event (``/sim/pause_at``) so process start-up and
+``rosnode kill`` cost no simulated time.
+
+rospy and the other ROS client modules are imported once this runner's master is set in the
+environment.
+"""
+import os
+import subprocess
+import threading
+import time
+
+from formation_control.paths import PACKAGE_DIR
+from formation_sim.processes import free_port, stop_group
+
+# The checkout: launch/ sits at its top, three levels above formation_control's package folder
+# (catkin_ws/src/formation_control); the launch files are not installed.
+REPO = os.path.normpath(os.path.join(PACKAGE_DIR, '..', '..', '..'))
+TEAM_LAUNCH = os.path.join(REPO, 'launch', 'team.launch')
+ROBOT_LAUNCH = os.path.join(REPO, 'launch', 'robot.launch')
+RECORDED = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/tf', '/sim/contacts',
+            '/sim/stats', '/rosout']
+RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state']
+
+
+def check_launch_files():
+    """Raises RuntimeError naming the fix when launch/team.launch or launch/robot.launch is
+    missing at the checkout's top (REPO)."""
+    for path in (TEAM_LAUNCH, ROBOT_LAUNCH):
+        if not os.path.isfile(path):
+            raise RuntimeError(
+                '%s not found: the launch files are read from the top of the checkout holding '
+                'the formation_control package found by rospkg (%s). Fix: source the '
+                'catkin_ws/devel/setup.bash of a source checkout (launch/ beside catkin_ws/; '
+                'an install space has no launch/)' % (path, PACKAGE_DIR))
+
+
+class Runner:
+    """One run of scenario ``scn`` with its logs, ROS home and bag in folder ``out``."""
+
+    def __init__(self, scn, out, speedup, clock_period, quiet):
+        self.scn, self.out, self.quiet = scn, out, quiet
+        self.speedup, self.clock_period = speedup, clock_period
+        self.procs = []
+        self.env = dict(os.environ)
+        port = free_port()
+        self.env.update({'ROS_MASTER_URI': 'http://127.0.0.1:%d' % port, 'ROS_IP': '127.0.0.1',
+                         'ROS_HOME': os.path.join(out, 'ros_home'),
+                         'ROS_LOG_DIR': os.path.join(out, 'logs'), 'PYTHONUNBUFFERED': '1'})
+        self.env.pop('ROS_HOSTNAME', None)
+        self.port = port
+        self.lock = threading.Lock()
+        self.beats = {}            # robot -> last heartbeat (wall time, msg)
+        self.stats = None          # newest SimStats
+        self.roles = None          # newest RoleTable
+        self.pause_pub = None
+
+    # -- processes ------------------------------------------------------------------------
+    def start(self, args, name):
+        log = open(os.path.join(self.out, 'logs', name + '.log'), 'ab')
+        p = subprocess.Popen(args, env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                             stdin=subprocess.DEVNULL, start_new_session=True, cwd=REPO)
+        p.name = name
+        self.procs.append(p)
+        return p
+
+    def shutdown(self):
+        for p in reversed(self.procs):
+            stop_group(p, 30)
+        self.procs = []
+
+    def check_alive(self, what=None):
+        """Raises RuntimeError when the master or the team has exited."""
+        for p in self.procs:
+            if p.poll() is not None and p.name in ('master', 'team'):
+                raise RuntimeError('%s exited (code %s)%s; see %s' % (
+                    p.name, p.returncode, ' while waiting for %s' % what if what else '',
+                    os.path.join(self.out, 'logs', p.name + '.log')))
+
+    # -- ROS side -------------------------------------------------------------------------
+    def wait(self, pred, timeout, what):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if pred():
+                return
+            self.check_alive(what)
+            time.sleep(0.05)
+        raise RuntimeError('timed out after %.0f s waiting for %s' % (timeout, what))
+
+    def on_beat(self, msg):
+        with self.lock:
+            self.beats[msg.robot] = (time.monotonic(), msg)
+
+    def on_stats(self, msg):
+        self.stats = msg
+
+    def on_roles(self, msg):
+        self.roles = msg
+
+    def acting(self, robot):
+        """Whether robot is in the newest role table and its heartbeat acts on that epoch."""
+        t = self.roles
+        if t is None or robot not in list(t.slots) + list(t.standby):
+            return False
+        with self.lock:
+            beat = self.beats.get(robot)
+        return beat is not None and beat[1].epoch == t.epoch
+
+    @staticmethod
+    def links(node):
+        """A node's live TCP connections from its own bus info: {(direction, topic, peer)}."""
+        import xmlrpc.client
+        import rosgraph
+        try:
+            uri = rosgraph.Master('/scenario_runner').lookupNode(node)
+            code, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo('/scenario_runner')
+        except Exception:        # not registered yet, or gone
+            return set()
+        return {(c[2], c[4], c[1]) for c in info if code == 1 and c[5]}
+
+    def robot_connected(self, robot):
+        """Whether robot's controller has live links (not just registrations): heartbeats to
+        the recorder, commands to the simulator, its pose in."""
+        links = self.links('/%s/controller' % robot)
+        return ({('o', '/team/heartbeat', '/recorder'),
+                 ('o', '/%s/mobile_base/cmd_vel' % robot, '/sim')} <= links
+                and any(d == 'i' and t == '/%s/pose' % robot for d, t, _ in links))
+
+    def manager_connected(self):
+        """Whether the simulator's lockstep hears the role manager (/team/role_manager/heard)."""
+        return any(d == 'i' and t == '/team/role_manager/heard' for d, t, _ in self.links('/sim'))
+
+    # -- the run ----------------------------------------------------------------------------
+    def run(self):
+        """The whole run; returns (bag path, wall-clock seconds of simulated time)."""
+        check_launch_files()
+        os.makedirs(os.path.join(self.out, 'logs'), exist_ok=True)
+        bag = self.start_team()
+        self.wait_for_team()
+        wall0 = time.monotonic()
+        self.log('team up (%s); simulated time starts' % ' '.join(self.scn.robots))
+        self.play()
+        wall = time.monotonic() - wall0
+        self.log('done: %.1f s simulated in %.1f s wall (%.1fx real time)'
+                 % (self.scn.duration, wall, self.scn.duration / wall))
+        self.stop()
+        return bag, wall
+
+    def start_team(self):
+        """Master, this runner's node, the recorder and team.launch; returns the bag path."""
+        self.start(['rosmaster', '--core', '-p', str(self.port), '-w', '16'], 'master')
+        os.environ.update(self.env)
+        import rosgraph
+        self.wait(lambda: rosgraph.Master('/runner').is_online(), 20, 'the ROS master')
+        import rospy
+        from std_msgs.msg import Float64
+        from formation_control.msg import Heartbeat, RoleTable
+        from formation_sim.msg import SimStats
+        rospy.set_param('/use_sim_time', True)
+        rospy.init_node('scenario_runner', disable_signals=True)
+        rospy.Subscriber('/team/heartbeat', Heartbeat, self.on_beat, queue_size=100)
+        rospy.Subscriber('/sim/stats', SimStats, self.on_stats, queue_size=10)
+        rospy.Subscriber('/team/roles', RoleTable, self.on_roles, queue_size=10)
+        self.pause_pub = rospy.Publisher('/sim/pause_at', Float64, queue_size=1, latch=True)
+        bag = os.path.join(self.out, 'run.bag')
+        topics = list(RECORDED)
+        for r in self.scn.robots:
+            topics += ['/%s/%s' % (r, t) for t in RECORDED_PER_ROBOT]
+        self.start(['rosbag', 'record', '-O', bag, '__name:=recorder'] + topics, 'rosbag')
+        self.start(['roslaunch', TEAM_LAUNCH, 'scenario:=' + self.scn.source,
+                    'start_paused:=true', 'speedup:=%g' % self.speedup,
+                    'clock_period:=%g' % self.clock_period, 'sync:=true'], 'team')
+        return bag
+
+    def wait_for_team(self):
+        self.wait(lambda: self.stats is not None, 60, 'the simulator')
+        self.wait(lambda: set(self.scn.robots) <= set(self.beats), 90,
+                  'a heartbeat from every robot (%s)' % ' '.join(self.scn.robots))
+        for r in self.scn.robots:
+            self.wait(lambda: self.robot_connected(r), 30,
+                      '%s/controller to connect to the simulator and the recorder' % r)
+        self.wait(lambda: all(self.acting(r) for r in self.scn.robots), 30,
+                  'the role manager to assign every robot a role')
+        self.wait(self.manager_connected, 30, 'the simulator to connect to the role manager')
+
+    def play(self):
+        """Simulated time up to each event (done while time is paused), then to the end."""
+        import rospy
+        from std_msgs.msg import Float64
+        from std_srvs.srv import Empty
+        resume = rospy.ServiceProxy('/sim/resume', Empty)
+        stops = [(e.t, e) for e in self.scn.events] + [(self.scn.duration, None)]
+        for t_stop, event in stops:
+            self.pause_pub.publish(Float64(t_stop))
+            resume()
+            self.progress_until(t_stop)
+            if event is not None:
+                self.do_event(event)
+
+    def stop(self):
+        import rospy
+        for p in list(self.procs):
+            if p.name.startswith('rosbag'):
+                stop_group(p, 30)        # SIGINT: rosbag closes the bag properly
+        rospy.signal_shutdown('scenario done')
+        self.shutdown()
+
+    def progress_until(self, t_stop):
+        last = 0.0
+        while True:
+            s = self.stats
+            if s is not None and s.paused and s.sim_time >= t_stop - 1e-6:
+                return
+            self.check_alive()
+            if time.monotonic() - last > 2.0 and s is not None:
+                last = time.monotonic()
+                with self.lock:
+                    roles = {m.robot: m.role for _, m in self.beats.values()
+                             if time.monotonic() - _ < 2.0}
+                order = sorted(roles, key=lambda r: (roles[r] < 0, roles[r]))
+                self.log('t = %6.1f / %g s  rtf %4.1fx  roles: %s' % (
+                    s.sim_time, self.scn.duration, s.real_time_factor,
+                    ' '.join('%s=%d' % (r, roles[r]) for r in order)))
+            time.sleep(0.05)
+
+    # -- events -----------------------------------------------------------------------------
+    def do_event(self, e):
+        import rosnode
+        import rospy
+        from formation_sim.srv import RobotFault
+        self.log('event at t = %g s: %s %s' % (e.t, e.kind, e.target))
+        if e.kind in ('kill', 'kill_node'):
+            node = '/%s/controller' % e.target if e.kind == 'kill' else e.target
+            rosnode.kill_nodes([node])
+            self.wait(lambda: node not in rosnode.get_node_names(), 30, '%s to exit' % node)
+            if e.kind == 'kill':
+                with self.lock:
+                    self.beats.pop(e.target, None)
+        elif e.kind == 'launch':
+            self.launch_robot(e)
+        elif e.kind == 'freeze':
+            rospy.ServiceProxy('/sim/freeze', RobotFault)(e.target, True, 0.0)
+        elif e.kind == 'drop_localization':
+            rospy.ServiceProxy('/sim/drop_localization', RobotFault)(
+                e.target['robot'], True, float(e.target['for']))
+
+    def launch_robot(self, e):
+        """A failed robot back (robot.launch), waited for until the role manager takes it."""
+        with self.lock:
+            self.beats.pop(e.target, None)
+        self.start(['roslaunch', ROBOT_LAUNCH, 'robot:=' + e.target,
+                    'scenario:=' + self.scn.source], 'launch_%s_%g' % (e.target, e.t))
+        # Up means: it heartbeats on the current simulated time, i.e. it receives /clock
+        # (a new node first reports t = 0, before its /clock subscription connects).
+        self.wait(lambda: e.target in self.beats and
+                  self.beats[e.target][1].header.stamp.to_sec() >= e.t - 1e-6, 60,
+                  'a heartbeat from %s at t = %g s' % (e.target, e.t))
+        self.wait(lambda: self.robot_connected(e.target), 30,
+                  '%s/controller to connect to the simulator and the recorder' % e.target)
+        self.wait(lambda: self.acting(e.target), 30,
+                  'the role manager to take %s back' % e.target)
+
+    def log(self, text):
+        if not self.quiet:
+            print('[run_scenario %s] %s' % (self.scn.name, text), flush=True)

@@ -1,0 +1,112 @@
+"""The report of a small recorded run (tests/data/small_kill.bag, from small_kill.yaml: three
+robots, robot1 killed at t = 12 s), read offline with the rosbag API: no master."""
+import dataclasses
+import json
+import os
+
+import pytest
+
+rosbag = pytest.importorskip('rosbag')
+
+from formation_control import scenario as scenario_mod  # noqa: E402
+from formation_sim import report as report_mod  # noqa: E402
+from formation_sim.runlog import load_run  # noqa: E402
+
+DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'data')
+BAG = os.path.join(DATA, 'small_kill.bag')
+WALL = 5.35          # [s] the recorded run's wall time (not in the bag)
+
+
+@pytest.fixture(scope='module')
+def scn():
+    return scenario_mod.load(os.path.join(DATA, 'small_kill.yaml'))
+
+
+@pytest.fixture(scope='module')
+def run(scn):
+    return load_run(BAG, scn.robots)
+
+
+@pytest.fixture(scope='module')
+def sim_min_distance():
+    """The last /sim/stats' min_robot_distance in the bag (what the runner had at the end)."""
+    last = None
+    with rosbag.Bag(BAG) as bag:
+        for _, msg, _ in bag.read_messages(topics=['/sim/stats']):
+            last = msg
+    return last.min_robot_distance
+
+
+@pytest.fixture(scope='module')
+def report(run, scn, sim_min_distance):
+    return report_mod.make_report(run, scn, WALL, sim_min_distance)
+
+
+def test_every_check_passes(report):
+    assert report['passed'], report['checks']
+    assert [c['ok'] for c in report['checks']] == [True] * 6
+    assert report['checks'][-1]['check'] == 'role conflicts 0'
+    assert report['role_conflicts'] == []
+
+
+def test_roles_over_time(report):
+    roles = [c['roles'] for c in report['role_changes']]
+    assert roles == [['robot0', 'robot1', 'robot2'],
+                     ['robot0', '', 'robot2'],          # robot1 killed, not yet replaced
+                     ['robot0', 'robot2', '']]          # robot2 moved up 2 -> 1
+    t = [c['t'] for c in report['role_changes']]
+    assert t[0] < 0.1 and 12.0 <= t[1] < 12.1 and 12.0 < t[2] < 13.0
+
+
+def test_detection_and_reformation(report):
+    latency = report['detection_latency_s']['kill robot1 at 12']
+    assert 0.0 < latency < 1.0
+    reform = report['reformation_time_s']['kill robot1 at 12']
+    assert reform is not None and 0.0 < reform < 10.0
+
+
+def test_figures(report, scn, sim_min_distance):
+    assert report['scenario'] == 'small_kill' and report['duration_s'] == 24.0
+    assert report['wall_time_s'] == WALL and report['real_time_factor'] == round(24.0 / WALL, 2)
+    assert report['steady_state_from_s'] == 12.0
+    assert report['leader_tracking_error_max_m'] < 0.01
+    assert report['min_inter_robot_distance_m'] == pytest.approx(sim_min_distance, abs=0.01)
+    assert 0.3 < report['min_inter_robot_distance_m'] < 0.7      # the triangle's 0.7 m sides
+    assert report['contacts'] == 0 and report['contact_list'] == []
+    assert report['min_obstacle_clearance_m'] is None
+    json.dumps(report, allow_nan=False)                          # JSON: NaN written as null
+
+
+def test_simulator_minimum_takes_precedence(run, scn):
+    smaller = report_mod.make_report(run, scn, WALL, sim_min_distance=0.2)
+    assert smaller['min_inter_robot_distance_m'] == 0.2
+    assert not smaller['passed']
+    assert 'min inter-robot distance 0.2000 m (limit 0.21 m)' in [
+        c['check'] for c in smaller['checks'] if not c['ok']]
+    without = report_mod.make_report(run, scn, WALL)             # no SimStats: the recording's
+    assert without['passed'] and 0.3 < without['min_inter_robot_distance_m'] < 0.7
+
+
+@pytest.mark.parametrize('expect, failing', [
+    ({'t': 14, 'roles': ['robot0', 'robot1', 'robot2']},
+     "roles at t=14: expected ['robot0', 'robot1', 'robot2'], got ['robot0', 'robot2', '']"),
+    ({'after': 4, 'until': 12, 'max_slot_error': 0.00001},
+     'max slot error in [4, 12]: '),
+    ({'after': 12, 'reformed_within': 1},
+     're-formed '),
+])
+def test_a_changed_expectation_fails(run, scn, sim_min_distance, expect, failing):
+    changed = dataclasses.replace(scn, expect=[expect])
+    report = report_mod.make_report(run, changed, WALL, sim_min_distance)
+    assert not report['passed']
+    bad = [c['check'] for c in report['checks'] if not c['ok']]
+    assert len(bad) == 1 and bad[0].startswith(failing), bad
+
+
+def test_analyse_writes_report_json_and_plots(scn, sim_min_distance, tmp_path):
+    report, pngs = report_mod.analyse(scn, BAG, str(tmp_path), WALL, sim_min_distance)
+    with open(tmp_path / 'report.json') as f:
+        assert json.load(f) == report
+    assert sorted(os.path.basename(p) for p in pngs) == [
+        'errors_inputs.png', 'min_distance.png', 'paths.png', 'roles.png']
+    assert all(os.path.getsize(p) > 0 for p in pngs)
