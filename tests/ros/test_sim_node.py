@@ -5,6 +5,7 @@ import time
 import numpy as np
 import pytest
 import rospy
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -13,6 +14,7 @@ from std_srvs.srv import Empty
 from tf2_msgs.msg import TFMessage
 
 from harness import Recorder, wait_until
+from formation_control.angles import yaw_from_quaternion
 from formation_sim.msg import Contact, SimStats
 from formation_sim.srv import RobotFault
 
@@ -45,10 +47,6 @@ class Driver:
         self.pub.unregister()
 
 
-def yaw(q):
-    return 2.0 * math.atan2(q.z, q.w)
-
-
 def test_driven_robot_traces_the_arc_of_its_applied_command(ros):
     start_sim(ros, robots=1, speedup=4, initial_poses='{robot0: {x: 1.0, y: 2.0, theta_deg: 0}}')
     gt = Recorder('/robot0/ground_truth', Odometry)
@@ -68,7 +66,8 @@ def test_driven_robot_traces_the_arc_of_its_applied_command(ros):
     d = [math.hypot(m.pose.pose.position.x - cx, m.pose.pose.position.y - cy) for m in msgs]
     assert max(abs(di - r) for di in d) < 1e-3, 'ground truth left the arc of radius v/w'
     # and it went a good way round
-    th = [yaw(m.pose.pose.orientation) for m in moving]
+    th = [yaw_from_quaternion(q.x, q.y, q.z, q.w)
+          for q in (m.pose.pose.orientation for m in moving)]
     assert np.ptp(np.unwrap(th)) > 1.0
 
 
@@ -193,3 +192,22 @@ def test_freeze_and_drop_localization_faults(ros):
     gaps = np.diff(stamps)
     assert gaps.max() == pytest.approx(1.0, abs=0.1), 'a 1 s gap in robot1/pose'
     assert stamps[-1] > t0 + 1.0, 'localization came back'
+
+
+def test_driver_status_is_ok_for_each_robot_while_held_and_running(ros):
+    """No driver in simulation: the simulator says so, OK, for every robot, also while time is
+    held (controllers that heard a driver status once treat its silence as NO_DRIVER)."""
+    start_sim(ros, robots=2, speedup=2, start_paused='true')
+    status = {r: Recorder('/%s/driver/status' % r, DiagnosticStatus) for r in ('robot0', 'robot1')}
+    for robot, rec in status.items():
+        rec.wait_count(3, 10, 'the driver status of %s while time is held' % robot)
+        m = rec.snapshot()[-1]
+        assert (m.level, m.name, m.message, m.hardware_id) == \
+            (DiagnosticStatus.OK, robot + '/driver', 'simulated: no driver', 'sim')
+    clock = Recorder('/clock', Clock)
+    held = len(status['robot0'].snapshot())
+    rospy.ServiceProxy('/sim/resume', Empty)()
+    wait_until(lambda: clock.snapshot() and clock.snapshot()[-1].clock.to_sec() > 2.0, 20,
+               what='2 s of simulated time')
+    assert len(status['robot0'].snapshot()) - held >= 15, '10 Hz of simulated time'
+    assert {m.level for rec in status.values() for m in rec.snapshot()} == {DiagnosticStatus.OK}

@@ -1,0 +1,103 @@
+"""When the simulator may advance simulated time (no ROS; wall times are passed in).
+
+``Lockstep`` (the simulator's ``~sync``): after poses at simulated time t go out, time waits
+until every active robot (one that has sent a command) has answered with a command, and the
+role manager's ``/team/role_manager/heard`` report (robot -> newest heartbeat stamp it
+processed) covers the active robots up to t - HEARD_SLACK. A robot that does not answer within
+``timeout`` wall seconds of the start of a wait (a killed controller) is no longer waited for
+until it sends a command again; a role manager that does not catch up in that time (one that
+is restarting) is no longer waited for until its next report.
+
+``TeamWait`` (the simulator's ``~wait_for_team``): time is held at 0 until every robot has sent
+a heartbeat, or until a wall deadline, so that a team whose controllers start slowly starts
+together.
+
+The callers serialise the calls (the simulator holds its lock).
+"""
+import math
+
+HEARD_SLACK = 0.08   # [s] heartbeats are at least 20 Hz: 0.05 s apart, plus polling
+
+
+class Lockstep:
+    """The lockstep bookkeeping; ``enabled`` False never holds time."""
+
+    def __init__(self, enabled=True, timeout=1.0):
+        self.enabled = bool(enabled)
+        self.timeout = float(timeout)   # [s wall]
+        self.active = set()      # robots whose controllers answer poses
+        self.awaiting = set()    # robots whose answer to the last poses is outstanding
+        self.heard = {}          # robot -> newest heartbeat stamp the role manager processed
+        self.manager_synced = False   # a report has come since the last give-up
+        self.heard_due = None    # the role manager must have heard the active robots up to this
+        self._deadline = None    # [s wall] of the wait in progress
+
+    def on_command(self, robot):
+        """``robot`` sent a command: it answered, and is waited for from now on."""
+        self.active.add(robot)
+        self.awaiting.discard(robot)
+
+    def on_poses(self, robot, stamp):
+        """A pose of ``robot`` taken at simulated time ``stamp`` [s] goes out: an active robot
+        owes an answer, and the role manager its heartbeats up to stamp - HEARD_SLACK."""
+        if self.enabled and robot in self.active:
+            self.awaiting.add(robot)
+            self.heard_due = stamp - HEARD_SLACK
+
+    def on_heard(self, robots, stamps):
+        """A role manager report: robots[k]'s newest processed heartbeat is stamps[k] [s]."""
+        self.heard = dict(zip(robots, stamps))
+        self.manager_synced = True
+
+    def manager_behind(self):
+        """Whether the role manager has not yet heard an active robot up to the due time."""
+        due = self.heard_due
+        if due is None or not self.manager_synced:
+            return False
+        return any(self.heard.get(r, -math.inf) < due for r in self.active)
+
+    def blocked(self):
+        """Whether time must wait: answers outstanding or the role manager behind."""
+        return bool(self.awaiting) or self.manager_behind()
+
+    def waiting(self, wall):
+        """Whether time is still held at wall time ``wall`` [s]: blocked, and the wait (begun
+        at the first call after the last ``end_wait``) is younger than ``timeout``."""
+        if self._deadline is None:
+            self._deadline = wall + self.timeout
+        return self.blocked() and wall < self._deadline
+
+    def end_wait(self):
+        """Finish a wait (answered or timed out): the robots still owing an answer are no longer
+        waited for, nor a role manager still behind. Returns (those robots sorted, whether the
+        role manager was given up)."""
+        self._deadline = None
+        silent = sorted(self.awaiting)
+        self.active -= self.awaiting
+        self.awaiting = set()
+        manager = self.manager_behind()
+        if manager:
+            self.manager_synced = False
+        return silent, manager
+
+
+class TeamWait:
+    """Hold time until every robot of ``names`` has sent a heartbeat, or until wall time
+    ``deadline`` [s]."""
+
+    def __init__(self, names, deadline):
+        self.missing = set(names)
+        self.deadline = float(deadline)
+        self.done = False
+
+    def heard(self, robot):
+        """A heartbeat of ``robot``."""
+        self.missing.discard(robot)
+
+    def over(self, wall):
+        """At wall time ``wall`` [s]: None while waiting; when the wait ends (every robot heard,
+        or the deadline passed), once, the robots not heard (sorted; [] when all were)."""
+        if self.done or (self.missing and wall <= self.deadline):
+            return None
+        self.done = True
+        return sorted(self.missing)

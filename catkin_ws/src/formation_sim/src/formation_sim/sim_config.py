@@ -1,0 +1,231 @@
+"""The simulator's configuration (no ROS): each option is the node's private parameter when it is
+given, else the scenario's value, else the default. A parameter set to '' counts as not given
+(launch files pass '' for "the scenario's value"). The scenario's value is its ``sim:`` section
+for the simulator options, the scenario itself for robots, profile, initial poses, obstacles,
+localization and seed.
+
+Options (private parameters of /sim; lengths m, times s of simulated time unless wall):
+  scenario (str, ''): a scenario file (or the name of a packaged one); with ~robots, ~roster,
+      ~formations, ~formation it gives the team as team.launch runs it
+      (formation_control.team.team_from_params).
+  robots (int or list or 'a b c', 4): without a scenario, a robot count (robot0..) or names.
+  profile (str, generic): the robot profile (config/profiles.yaml).
+  initial_poses (YAML str or dict, {}): {robot: {x, y, theta_deg}}; the others from the
+      scenario, else in a row along x spaced by four robot radii.
+  localization (str, ideal): ideal (the simulator publishes pose and TF) | camera | none (ground
+      truth only).
+  speedup (float, 1.0): simulated seconds per wall second; 0 = as fast as possible.
+  physics_rate (float, 100) [Hz]: physics steps per simulated second.
+  clock_period (float, 0.01): simulated seconds between /clock messages.
+  ground_truth_rate (float, 30), pose_rate (float, 30) [Hz of simulated time].
+  cmd_timeout (float, 0.5): the per-robot command watchdog; watchdog (bool, true): false
+      disables it (a fault option).
+  pose_noise_xy (float, 0) [m], pose_noise_theta_deg (float, 0) [deg], pose_latency (float, 0),
+      pose_dropout (float, 0: probability per sample): the camera imitation in ideal mode
+      (formation_sim.pose_sensor).
+  wheel_bias_std (float, 0) [m/s], wheel_factor_std (float, 0), seed (int, 0): wheel noise
+      (formation_sim.world.WheelNoise); the pose noise draws from seed + 1.
+  accel_limit (float, the profile's) [m/s^2]; bounds ([xmin, ymin, xmax, ymax] or none) [m].
+  start_paused (bool, false): hold simulated time at 0 until /sim/resume.
+  wait_for_team (float, 0) [s wall]: hold simulated time at 0 until every robot has sent a
+      /team/heartbeat, for at most this long (team.launch: 60).
+  sync (bool, false), sync_timeout (float, 1.0) [s wall]: lockstep for reproducible runs faster
+      than real time: after poses at t, time waits until every robot that sends commands has
+      answered and the role manager has heard it; a robot silent for sync_timeout (a killed
+      controller) is no longer waited for until it sends again (formation_sim.lockstep). Off
+      for real-time use.
+  driver_status (bool, true): publish <robot>/driver/status for the absent drivers; false when
+      real e-puck2 drivers publish it (hardware in the loop).
+"""
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+import yaml
+
+from formation_control.profiles import get_profile
+from formation_control.team import team_from_params
+from formation_sim.world import DiscObstacle, WheelNoise, World
+
+LOCALIZATIONS = ('ideal', 'camera', 'none')
+
+
+def not_given(value):
+    """Whether a parameter value means "not given": missing (None) or ''."""
+    return value is None or (isinstance(value, str) and not value.strip())
+
+
+def load_scenario(get_param):
+    """The scenario as team.launch plays it (its robots from ~robots or ~roster), or None when
+    ~scenario is not given. ``get_param(name, default)`` is like rospy.get_param."""
+    if not_given(get_param('~scenario', None)):
+        return None
+    return team_from_params(get_param)[0]
+
+
+def robot_names(value):
+    """Robot names from a count (int or digits: robot0..), 'a b c' / 'a,b,c', or a list."""
+    if isinstance(value, bool):
+        raise ValueError('~robots: expected a count or names, got %r' % (value,))
+    if isinstance(value, int) or (isinstance(value, str) and value.strip().isdigit()):
+        return ['robot%d' % i for i in range(int(value))]
+    if isinstance(value, str):
+        return value.replace(',', ' ').split()
+    return [str(v) for v in value]
+
+
+def _number(name, value, kind=float):
+    try:
+        return kind(value)
+    except (TypeError, ValueError):
+        raise ValueError('~%s: expected a number, got %r' % (name, value)) from None
+
+
+def _flag(name, value):
+    if isinstance(value, str):
+        word = value.strip().lower()
+        if word in ('true', '1', 'yes', 'on'):
+            return True
+        if word in ('false', '0', 'no', 'off'):
+            return False
+        raise ValueError('~%s: expected true or false, got %r' % (name, value))
+    return bool(value)
+
+
+def _yaml(name, value):
+    if not isinstance(value, str):
+        return value
+    try:
+        return yaml.safe_load(value)
+    except yaml.YAMLError as e:
+        raise ValueError('~%s: not YAML (%s): %r' % (name, e.__class__.__name__, value)) from None
+
+
+def _optional(name, value):
+    """None for "none", null or not given; else the (YAML-parsed) value."""
+    if not_given(value):
+        return None
+    value = _yaml(name, value)
+    return None if isinstance(value, str) and value.strip().lower() == 'none' else value
+
+
+@dataclass
+class SimConfig:
+    """Everything the simulator node needs, in SI units (angles rad, periods s)."""
+    robots: List[str]
+    profile: object                                   # profiles.RobotProfile
+    initial_poses: List[Tuple[float, float, float]]   # x, y, theta per robot
+    obstacles: List[Tuple[float, float, float]] = field(default_factory=list)   # x, y, r
+    localization: str = 'ideal'
+    speedup: float = 1.0
+    dt: float = 0.01                 # physics step
+    clock_period: float = 0.01
+    ground_truth_period: float = 1.0 / 30.0
+    pose_period: float = 1.0 / 30.0
+    cmd_timeout: Optional[float] = 0.5   # None: no watchdog
+    pose_noise_xy: float = 0.0
+    pose_noise_theta: float = 0.0    # [rad]
+    pose_latency: float = 0.0
+    pose_dropout: float = 0.0
+    wheel_bias_std: float = 0.0
+    wheel_factor_std: float = 0.0
+    seed: int = 0
+    accel_limit: Optional[float] = None   # None: the profile's
+    bounds: Optional[Tuple[float, float, float, float]] = None
+    start_paused: bool = False
+    wait_for_team: float = 0.0       # [s wall]; 0: no wait
+    sync: bool = False
+    sync_timeout: float = 1.0        # [s wall]
+    driver_status: bool = True
+
+    @property
+    def ideal(self):
+        """Whether the simulator publishes the poses and TF itself."""
+        return self.localization == 'ideal'
+
+    @classmethod
+    def from_params(cls, get_param, scenario=None):
+        """The configuration from ``get_param(name, default)`` (like rospy.get_param, private
+        names '~x') and the Scenario (or None). Raises ValueError for a bad value."""
+        scn = scenario
+        sim = scn.sim if scn else {}
+
+        def own(name, default):       # the private parameter, else the default
+            value = get_param('~' + name, None)
+            return default if not_given(value) else value
+
+        def opt(name, default):       # ... else the scenario's sim: value first
+            return own(name, default if not_given(sim.get(name)) else sim[name])
+
+        def num(name, default):
+            return _number(name, opt(name, default))
+
+        def period(name, default):    # from a rate [Hz], which must be positive
+            rate = num(name, default)
+            if not rate > 0:
+                raise ValueError('~%s: must be positive, got %r' % (name, rate))
+            return 1.0 / rate
+
+        profile = get_profile(own('profile', scn.profile if scn else 'generic'))
+        names = list(scn.robots) if scn else robot_names(own('robots', 4))
+        localization = str(own('localization', scn.localization if scn else 'ideal')).strip()
+        if localization not in LOCALIZATIONS:
+            raise ValueError('~localization: unknown value %r; use one of %s'
+                             % (localization, ' | '.join(LOCALIZATIONS)))
+        watchdog = _flag('watchdog', opt('watchdog', True))
+        accel = _optional('accel_limit', opt('accel_limit', None))
+        bounds = _optional('bounds', opt('bounds', None))
+        if bounds is not None and len(bounds) != 4:
+            raise ValueError('~bounds: expected [xmin, ymin, xmax, ymax], got %r' % (bounds,))
+        return cls(
+            robots=names, profile=profile,
+            initial_poses=initial_poses(names, own('initial_poses', {}), scn, profile.radius),
+            obstacles=[tuple(o) for o in (scn.obstacles if scn else [])],
+            localization=localization, speedup=num('speedup', 1.0),
+            dt=period('physics_rate', 100.0), clock_period=num('clock_period', 0.01),
+            ground_truth_period=period('ground_truth_rate', 30.0),
+            pose_period=period('pose_rate', 30.0),
+            cmd_timeout=num('cmd_timeout', 0.5) if watchdog else None,
+            pose_noise_xy=num('pose_noise_xy', 0.0),
+            pose_noise_theta=math.radians(num('pose_noise_theta_deg', 0.0)),
+            pose_latency=num('pose_latency', 0.0), pose_dropout=num('pose_dropout', 0.0),
+            wheel_bias_std=num('wheel_bias_std', 0.0),
+            wheel_factor_std=num('wheel_factor_std', 0.0),
+            seed=_number('seed', own('seed', scn.seed if scn else 0), int),
+            accel_limit=None if accel is None else _number('accel_limit', accel),
+            bounds=None if bounds is None else tuple(_number('bounds', b) for b in bounds),
+            start_paused=_flag('start_paused', own('start_paused', False)),
+            wait_for_team=_number('wait_for_team', own('wait_for_team', 0.0)),
+            sync=_flag('sync', own('sync', False)),
+            sync_timeout=_number('sync_timeout', own('sync_timeout', 1.0)),
+            driver_status=_flag('driver_status', own('driver_status', True)))
+
+    def make_world(self):
+        """The physics (formation_sim.world.World) of this configuration."""
+        return World(self.robots, self.profile, self.initial_poses, dt=self.dt,
+                     cmd_timeout=self.cmd_timeout,
+                     obstacles=[DiscObstacle(x, y, r) for x, y, r in self.obstacles],
+                     bounds=self.bounds, accel_limit=self.accel_limit,
+                     noise=WheelNoise(self.wheel_bias_std, self.wheel_factor_std, self.seed))
+
+
+def initial_poses(names, given, scenario=None, radius=0.0):
+    """Start poses (x, y, theta [rad]) of robots ``names``: from ``given`` ({robot: {x, y,
+    theta_deg}}, or that as a YAML string), else the scenario's, else a row along x spaced by
+    four radii ``radius``."""
+    given = _yaml('initial_poses', given) or {}
+    if not isinstance(given, dict):
+        raise ValueError('~initial_poses: expected {robot: {x, y, theta_deg}}, got %r' % (given,))
+    poses = []
+    for k, name in enumerate(names):
+        if name in given:
+            p = given[name]
+            if not isinstance(p, dict) or 'x' not in p or 'y' not in p:
+                raise ValueError('~initial_poses: %s needs x and y, got %r' % (name, p))
+            poses.append((_number('initial_poses', p['x']), _number('initial_poses', p['y']),
+                          math.radians(_number('initial_poses', p.get('theta_deg', 0)))))
+        elif scenario is not None:
+            poses.append(tuple(scenario.initial_pose(name)))
+        else:
+            poses.append((4.0 * radius * k, 0.0, 0.0))
+    return poses

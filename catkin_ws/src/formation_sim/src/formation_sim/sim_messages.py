@@ -1,0 +1,88 @@
+"""The simulator's outputs as ROS messages (message packages only, no rospy; stamps are
+genpy.Time, which rospy.Time extends). Frames (REP 105 names): poses in ``world``, bodies
+``<robot>/base_link``; planar poses, so a quaternion (0, 0, sin(theta/2), cos(theta/2)).
+"""
+import math
+
+import genpy
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PoseStamped, TransformStamped
+from nav_msgs.msg import Odometry
+from tf2_msgs.msg import TFMessage
+
+from formation_sim.msg import Contact, SimStats
+
+GT_COVARIANCE = [1e-9 if i % 7 == 0 else 0.0 for i in range(36)]   # exact: ground truth
+DRIVER_STATUS_MESSAGE = 'simulated: no driver'
+
+
+def stamp(t):
+    """A message stamp for simulated time ``t`` [s]."""
+    return genpy.Time.from_sec(t)
+
+
+def set_yaw(q, theta):
+    """Set quaternion message ``q`` (x = y = 0) to the rotation by ``theta`` [rad] about z."""
+    q.z, q.w = math.sin(0.5 * theta), math.cos(0.5 * theta)
+
+
+def ground_truth_msgs(names):
+    """One Odometry per robot (world -> <robot>/base_link, covariance ~0), filled in place by
+    ``fill_ground_truth`` at every publication."""
+    msgs = []
+    for name in names:
+        m = Odometry()
+        m.header.frame_id, m.child_frame_id = 'world', name + '/base_link'
+        m.pose.covariance = m.twist.covariance = GT_COVARIANCE
+        msgs.append(m)
+    return msgs
+
+
+def fill_ground_truth(msgs, t, pose, applied):
+    """``msgs`` (ground_truth_msgs) at simulated time ``t``: (N, 3) poses [x, y, theta], (N, 2)
+    applied (v, w) as the body twist."""
+    st = stamp(t)
+    for i, m in enumerate(msgs):
+        m.header.stamp = st
+        m.pose.pose.position.x, m.pose.pose.position.y = pose[i, 0], pose[i, 1]
+        set_yaw(m.pose.pose.orientation, pose[i, 2])
+        m.twist.twist.linear.x, m.twist.twist.angular.z = applied[i, 0], applied[i, 1]
+    return msgs
+
+
+def pose_msgs(samples):
+    """Measured poses (pose_sensor.PoseSample) as [(robot index, PoseStamped)] and one
+    TFMessage of world -> <robot>/base_link, stamped when measured."""
+    poses, tf = [], TFMessage()
+    for s in samples:
+        m = PoseStamped()
+        m.header.stamp, m.header.frame_id = stamp(s.stamp), 'world'
+        m.pose.position.x, m.pose.position.y = s.x, s.y
+        set_yaw(m.pose.orientation, s.theta)
+        poses.append((s.index, m))
+        tr = TransformStamped(header=m.header, child_frame_id=s.robot + '/base_link')
+        tr.transform.translation.x, tr.transform.translation.y = s.x, s.y
+        tr.transform.rotation = m.pose.orientation
+        tf.transforms.append(tr)
+    return poses, tf
+
+
+def driver_status_msgs(names):
+    """The status of each robot's absent driver: OK, named '<robot>/driver', hardware 'sim'."""
+    return [DiagnosticStatus(level=DiagnosticStatus.OK, name=n + '/driver',
+                             message=DRIVER_STATUS_MESSAGE, hardware_id='sim') for n in names]
+
+
+def contact_msg(e):
+    """A world.ContactEvent as a formation_sim/Contact."""
+    return Contact(kind=e.kind, a=e.a, b=e.b, distance=e.distance)
+
+
+def stats_msg(world, paused, real_time_factor, speedup):
+    """The formation_sim/SimStats of ``world`` (world.World) now."""
+    c = world.counts
+    return SimStats(sim_time=world.t, steps=world.steps, paused=paused,
+                    real_time_factor=real_time_factor, speedup=speedup,
+                    robot_contacts=c['robot'], obstacle_contacts=c['obstacle'],
+                    bounds_exits=c['bounds'], min_robot_distance=world.min_robot_distance,
+                    robots=world.names)

@@ -1,0 +1,124 @@
+"""formation_sim.lockstep: when the simulator may advance time (~sync, ~wait_for_team)."""
+from formation_sim.lockstep import HEARD_SLACK, Lockstep, TeamWait
+
+
+def poses(ls, t, robots=('a', 'b')):
+    for r in robots:
+        ls.on_poses(r, t)
+
+
+def team(*robots, timeout=1.0):
+    ls = Lockstep(True, timeout)
+    for r in robots:
+        ls.on_command(r)
+    return ls
+
+
+def test_waits_for_every_active_robot_and_only_for_them():
+    ls = team('a', 'b')
+    assert not ls.blocked()
+    poses(ls, 0.1, ('a', 'b', 'c'))           # c never sent a command: not waited for
+    assert ls.awaiting == {'a', 'b'} and ls.blocked()
+    ls.on_command('a')
+    assert ls.blocked()
+    ls.on_command('b')
+    assert not ls.blocked()
+    assert ls.waiting(5.0) is False and ls.end_wait() == ([], False)
+
+
+def test_a_silent_robot_is_no_longer_waited_for_after_the_timeout():
+    ls = team('a', 'b', timeout=1.0)
+    poses(ls, 0.1)
+    ls.on_command('a')
+    assert ls.waiting(10.0)                   # the wait begins: deadline 11.0 wall
+    assert ls.waiting(10.99)
+    assert not ls.waiting(11.0)
+    assert ls.end_wait() == (['b'], False)
+    assert ls.active == {'a'}
+    poses(ls, 0.2)
+    ls.on_command('a')
+    assert not ls.blocked()                   # b (killed) holds nothing any more
+
+
+def test_a_robot_is_waited_for_again_once_it_sends_again():
+    ls = team('a', 'b')
+    poses(ls, 0.1)
+    ls.on_command('a')
+    ls.waiting(0.0)
+    assert not ls.waiting(2.0)
+    ls.end_wait()
+    ls.on_command('b')                        # b's controller is back
+    poses(ls, 0.2)
+    assert ls.awaiting == {'a', 'b'}
+
+
+def test_each_wait_has_its_own_deadline():
+    ls = team('a')
+    poses(ls, 0.1)
+    assert ls.waiting(0.0)
+    ls.on_command('a')
+    assert not ls.waiting(0.5)
+    ls.end_wait()
+    poses(ls, 0.2)
+    assert ls.waiting(100.0) and ls.waiting(100.9)   # a new second from the new wait's start
+
+
+def test_role_manager_must_have_heard_the_active_robots_up_to_the_poses_time():
+    ls = team('a', 'b')
+    assert not ls.manager_behind()            # no report yet: no role manager to wait for
+    ls.on_heard(['a', 'b'], [0.0, 0.0])
+    poses(ls, 0.2)
+    ls.on_command('a')
+    ls.on_command('b')
+    assert ls.manager_behind() and ls.blocked()
+    ls.on_heard(['a', 'b'], [0.2 - HEARD_SLACK, 0.1])
+    assert ls.manager_behind()                # b heard up to 0.10 only
+    ls.on_heard(['a', 'b'], [0.15, 0.2 - HEARD_SLACK])
+    assert not ls.manager_behind() and not ls.blocked()
+    ls.on_heard(['a'], [0.2])                 # b missing from the report: behind
+    assert ls.manager_behind()
+
+
+def test_a_role_manager_that_does_not_catch_up_is_given_up_until_its_next_report():
+    ls = team('a')
+    ls.on_heard(['a'], [0.0])
+    poses(ls, 1.0, ('a',))
+    ls.on_command('a')
+    assert ls.waiting(0.0) and ls.waiting(0.9) and not ls.waiting(1.0)
+    assert ls.end_wait() == ([], True)
+    assert not ls.blocked()                   # restarting role manager: not waited for
+    ls.on_heard(['a'], [0.5])                 # it reports again, still behind
+    assert ls.blocked()
+
+
+def test_disabled_lockstep_never_holds_time():
+    ls = Lockstep(False)
+    ls.on_command('a')
+    ls.on_heard(['a'], [0.0])
+    ls.on_poses('a', 5.0)
+    assert not ls.blocked()
+
+
+def test_team_wait_ends_once_when_the_last_robot_is_heard():
+    tw = TeamWait(['a', 'b', 'c'], deadline=60.0)
+    for r in ('a', 'a', 'c'):
+        tw.heard(r)
+        assert tw.over(1.0) is None
+    tw.heard('b')
+    assert tw.over(1.0) == [] and tw.done
+    tw.heard('b')                             # a late heartbeat does not start time twice
+    assert tw.over(2.0) is None and tw.over(100.0) is None
+
+
+def test_team_wait_gives_up_at_the_deadline_naming_the_silent_robots():
+    tw = TeamWait(['a', 'b', 'c'], deadline=60.0)
+    tw.heard('b')
+    assert tw.over(59.0) is None and tw.over(60.0) is None
+    assert tw.over(60.5) == ['a', 'c'] and tw.done
+    tw.heard('a')
+    tw.heard('c')
+    assert tw.over(61.0) is None
+
+
+def test_team_wait_of_an_empty_team_ends_at_once():
+    assert TeamWait([], 60.0).over(0.0) == []

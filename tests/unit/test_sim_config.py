@@ -1,0 +1,135 @@
+"""formation_sim.sim_config: the simulator's options from its parameters and the scenario."""
+import math
+
+import pytest
+
+from formation_control import scenario as sc
+from formation_control.profiles import get_profile
+from formation_sim.sim_config import SimConfig, initial_poses, load_scenario, robot_names
+
+SCENARIO = {'name': 'x', 'robots': ['a', 'b'], 'formation': 'rhombus', 'profile': 'epuck2',
+            'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180},
+            'duration': 10, 'localization': 'camera', 'seed': 5,
+            'initial_poses': {'b': {'x': 1.0, 'y': 2.0, 'theta_deg': 90}},
+            'obstacles': [{'x': 1.0, 'y': 1.0, 'r': 0.2}],
+            'sim': {'speedup': 5, 'pose_noise_xy': 0.01, 'physics_rate': 200,
+                    'watchdog': False, 'bounds': [-5, -5, 5, 5]}}
+
+
+def params(**given):
+    """A get_param over private parameters ``given`` (rospy.get_param's signature)."""
+    table = {'~' + k: v for k, v in given.items()}
+    return lambda name, default=None: table.get(name, default)
+
+
+def config(scn=None, **given):
+    return SimConfig.from_params(params(**given), scn)
+
+
+@pytest.fixture
+def scn():
+    return sc.parse(dict(SCENARIO))
+
+
+def test_defaults_without_a_scenario():
+    c = config()
+    assert c.robots == ['robot0', 'robot1', 'robot2', 'robot3'] and c.profile.name == 'generic'
+    assert c.localization == 'ideal' and c.ideal and c.speedup == 1.0
+    assert (c.dt, c.clock_period) == (0.01, 0.01)
+    assert c.ground_truth_period == c.pose_period == pytest.approx(1 / 30.0)
+    assert c.cmd_timeout == 0.5 and c.bounds is None and c.accel_limit is None
+    assert (c.pose_noise_xy, c.pose_noise_theta, c.pose_latency, c.pose_dropout) == (0, 0, 0, 0)
+    assert (c.seed, c.start_paused, c.wait_for_team, c.sync, c.sync_timeout) == \
+        (0, False, 0, False, 1)
+    assert c.driver_status is True
+    r = get_profile('generic').radius
+    assert c.initial_poses == [(4 * r * k, 0.0, 0.0) for k in range(4)]   # a row along x
+
+
+@pytest.mark.parametrize('value,names', [
+    (3, ['robot0', 'robot1', 'robot2']), ('2', ['robot0', 'robot1']),
+    ('a b  c', ['a', 'b', 'c']), ('a,b', ['a', 'b']), (['x', 'y'], ['x', 'y']),
+    ('', ['robot0', 'robot1', 'robot2', 'robot3'])])      # '' = not given: 4
+def test_robots_as_count_names_or_list(value, names):
+    assert config(robots=value).robots == names
+
+
+def test_robot_names_refuses_a_bool():
+    with pytest.raises(ValueError):
+        robot_names(True)
+
+
+def test_parameter_over_scenario_over_default(scn):
+    c = config(scn)
+    assert c.speedup == 5.0 and c.pose_noise_xy == 0.01 and c.dt == 1 / 200.0   # scenario
+    assert c.clock_period == 0.01 and c.pose_latency == 0.0                     # default
+    assert c.cmd_timeout is None and c.bounds == (-5.0, -5.0, 5.0, 5.0)
+    c = config(scn, speedup=2, pose_noise_xy=0.0, clock_period=0.02, watchdog=True)
+    assert (c.speedup, c.pose_noise_xy, c.clock_period, c.cmd_timeout) == (2.0, 0.0, 0.02, 0.5)
+
+
+def test_scenario_gives_robots_profile_poses_obstacles_localization_seed(scn):
+    c = config(scn)
+    assert c.robots == ['a', 'b'] and c.profile.name == 'epuck2'
+    assert c.initial_poses[0] == pytest.approx(scn.initial_pose('a'))
+    assert c.initial_poses[1] == pytest.approx((1.0, 2.0, math.pi / 2))
+    assert c.obstacles == [(1.0, 1.0, 0.2)]
+    assert c.localization == 'camera' and not c.ideal and c.seed == 5
+    c = config(scn, profile='generic', seed=9, localization='ideal')
+    assert (c.profile.name, c.seed, c.localization) == ('generic', 9, 'ideal')
+
+
+def test_an_empty_string_counts_as_not_given(scn):
+    """Launch files pass '' for "the scenario's value": it never overrides the scenario."""
+    c = config(scn, localization='', speedup='', physics_rate=' ', seed='', profile='')
+    assert (c.localization, c.speedup, c.dt, c.seed, c.profile.name) == \
+        ('camera', 5.0, 1 / 200.0, 5, 'epuck2')
+    c = config(localization='', speedup='', clock_period='', sync='', start_paused='')
+    assert (c.localization, c.speedup, c.clock_period, c.sync, c.start_paused) == \
+        ('ideal', 1.0, 0.01, False, False)
+
+
+def test_values_as_strings_from_a_launch_file(scn):
+    c = config(scn, speedup='0', clock_period='0.05', watchdog='true', sync='true',
+               bounds='[0, 0, 3, 3]', accel_limit='1.5', driver_status='false')
+    assert (c.speedup, c.clock_period, c.cmd_timeout, c.sync) == (0.0, 0.05, 0.5, True)
+    assert c.bounds == (0.0, 0.0, 3.0, 3.0) and c.accel_limit == 1.5 and not c.driver_status
+    assert config(scn, bounds='none').bounds is None
+
+
+def test_initial_poses_from_yaml_or_a_mapping(scn):
+    c = config(initial_poses='{robot1: {x: 1, y: -2, theta_deg: 180}}', robots=2)
+    assert c.initial_poses == [(0.0, 0.0, 0.0), (1.0, -2.0, math.pi)]
+    c = config(scn, initial_poses={'a': {'x': 3, 'y': 4}})    # theta_deg 0 when left out
+    assert c.initial_poses[0] == (3.0, 4.0, 0.0)
+    assert c.initial_poses[1] == pytest.approx((1.0, 2.0, math.pi / 2))   # the scenario's
+    assert config(initial_poses='{}').initial_poses == config().initial_poses
+    assert initial_poses(['p', 'q'], '', None, radius=0.5) == [(0.0, 0.0, 0.0), (2.0, 0.0, 0.0)]
+
+
+@pytest.mark.parametrize('given,words', [
+    ({'speedup': 'fast'}, '~speedup'), ({'physics_rate': 0}, '~physics_rate'),
+    ({'pose_rate': -1}, '~pose_rate'), ({'localization': 'gps'}, '~localization'),
+    ({'sync': 'maybe'}, '~sync'), ({'bounds': [1, 2]}, '~bounds'),
+    ({'initial_poses': '{robot0: {y: 1}}'}, '~initial_poses'),
+    ({'initial_poses': '[1, 2]'}, '~initial_poses'), ({'initial_poses': '{a: [}'}, 'YAML'),
+    ({'profile': 'tank'}, 'tank')])
+def test_bad_values_are_refused_naming_the_parameter(given, words):
+    with pytest.raises(ValueError, match=words):
+        config(**given)
+
+
+def test_load_scenario_only_when_given():
+    assert load_scenario(params()) is None
+    assert load_scenario(params(scenario='')) is None
+    s = load_scenario(params(scenario='s4_nominal', robots=2))    # as team.launch plays it
+    assert s.name == 's4_nominal' and s.robots == ['robot0', 'robot1']
+
+
+def test_make_world_builds_the_configured_physics(scn):
+    c = config(scn, accel_limit=2.0)
+    w = c.make_world()
+    assert w.names == ['a', 'b'] and w.dt == c.dt and w.cmd_timeout is None
+    assert w.pose[1].tolist() == pytest.approx([1.0, 2.0, math.pi / 2])
+    assert [(o.x, o.y, o.r) for o in w.obstacles] == [(1.0, 1.0, 0.2)]
+    assert w.bounds == (-5.0, -5.0, 5.0, 5.0) and w.accel_limit == 2.0
