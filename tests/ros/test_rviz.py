@@ -5,7 +5,7 @@ What must be drawn, found by colour in the 3D view (rviz draws marker colours un
 top-down orthographic view of rviz/team.rviz):
 
 * the robots (the controllers' /team/markers): the leader's colour and the role-1 and role-3
-  colours (ROLE_COLOURS of nodes/controller);
+  colours (formation_control.colours.ROLE_COLOURS);
 * the reference path (/team/monitor/markers);
 * every display's status Ok (no Warn or Error text in the Displays panel);
 * after the controller on role 3 is killed: a red X (the monitor's failed-robot marker) where
@@ -33,7 +33,7 @@ from formation_control.msg import RoleTable
 from harness import wait_until
 
 ROBOTS = ['robot0', 'robot1', 'robot2', 'robot3']   # s4_nominal, the default of team.launch
-LEADER = (1.0, 0.8, 0.0)          # ROLE_COLOURS[0], [1], [3] in nodes/controller
+LEADER = (1.0, 0.8, 0.0)          # formation_control.colours.ROLE_COLOURS[0], [1], [3]
 ROLE1 = (0.1, 0.6, 1.0)
 ROLE3 = (0.8, 0.3, 0.9)
 REFERENCE = (0.85, 0.85, 0.85)    # markers.REFERENCE_COLOUR

@@ -1,0 +1,118 @@
+"""One robot's view of its team: the role it acts on, the leader state it follows, its obstacles.
+
+The controller feeds it what it hears on the team topics (role tables from ``/team/roles``,
+leader states from ``/team/leader_state``, the other robots' poses) and reads back what
+``FormationController.step`` needs. The rules:
+
+* Role and epoch: from the newest role table (``slots``: robot per role, index = rank,
+  0 = leader, "" = vacant). Epochs increase monotonically, so a table with an older epoch than
+  the current one is stale (a late delivery) and is ignored; one with the same epoch replaces
+  it (a latched table delivered again). Before any table, no role (-1: hold still), or with
+  ``static_roles`` (no role manager) the join order: the scenario's i-th robot takes role i
+  while i < n_roles.
+* Leader state: only the current leader's counts, i.e. ``slots[0]`` of the newest table, or the
+  join order's first robot before any table (a former leader may still publish for a moment
+  after a new table). A robot never follows its own leader state.
+* Obstacles (thesis Algorithm 2): the scenario's static discs, then every other robot at its
+  last pose with the profile's radius Rr: kind 'robot' while the newest table has it in a slot
+  or on standby (or there is no table yet), 'failed' otherwise: a failed robot stays on the
+  floor and is an obstacle for everyone else (thesis section 4.3).
+
+Pure (no rospy): the controller node holds the lock; lengths m, angles rad, times s.
+"""
+from formation_control.limit_cycle import Obstacle
+
+NO_ROLE = -1     # the role of a robot that acts on none (Heartbeat.role)
+
+
+class TeamView:
+    """What robot ``name`` knows of its team.
+
+    Parameters
+    ----------
+    name : str
+        This robot.
+    robots : list of str
+        The scenario's robots in join order.
+    n_roles : int
+        Formation roles (the leader and the slots).
+    radius : float
+        Rr [m], every robot's radius (the profile's).
+    static_obstacles : iterable of (x, y, r)
+        The scenario's discs [m].
+    static_roles : bool
+        Act on the join order until a role table arrives (no role manager).
+    """
+
+    def __init__(self, name, robots, n_roles, radius, static_obstacles=(), static_roles=False):
+        self.name = name
+        self.robots = list(robots)
+        self.n_roles = int(n_roles)
+        self.radius = float(radius)
+        self.static_obstacles = [Obstacle('obstacle%d' % k, x, y, r)
+                                 for k, (x, y, r) in enumerate(static_obstacles)]
+        self.static_roles = bool(static_roles)
+        self.table = None       # the newest role table (anything with epoch, slots, standby)
+        self.leader = None      # (t, posture.LeaderState, robot) of the last leader state heard
+        self.others = {}        # robot -> (x, y), its last pose
+
+    # -- inputs ---------------------------------------------------------------------------
+    def on_roles(self, table):
+        """Take a role table. Returns (old role, new role), or None when the table is older
+        than the current one and therefore ignored."""
+        if self.table is not None and table.epoch < self.table.epoch:
+            return None
+        old = self.role_epoch()[0]
+        self.table = table
+        return old, self.role_epoch()[0]
+
+    def on_leader_state(self, robot, t, state):
+        """A leader state (posture.LeaderState) that ``robot`` stamped at t [s]; our own is
+        dropped. Only the last one heard is kept: ``leader_state`` checks who sent it."""
+        if robot != self.name:
+            self.leader = (t, state, robot)
+
+    def on_pose(self, robot, x, y):
+        """Another robot's position [m]."""
+        if robot != self.name:
+            self.others[robot] = (x, y)
+
+    # -- outputs --------------------------------------------------------------------------
+    def static_role(self):
+        """The join-order role: the i-th robot takes role i, none beyond the formation."""
+        i = self.robots.index(self.name)
+        return i if i < self.n_roles else NO_ROLE
+
+    def role_epoch(self):
+        """(role, epoch) this robot acts on: from the newest table; (static role or -1, 0)
+        before any."""
+        t = self.table
+        if t is None:
+            return (self.static_role() if self.static_roles else NO_ROLE), 0
+        slots = list(t.slots)
+        return (slots.index(self.name) if self.name in slots else NO_ROLE), t.epoch
+
+    def leader_robot(self):
+        """The robot whose leader state counts: the newest table's role 0, else the join
+        order's first robot; None (or "") when role 0 is vacant."""
+        slots = list(self.table.slots) if self.table is not None else self.robots
+        return slots[0] if slots else None
+
+    def leader_state(self):
+        """(LeaderState, its stamp t [s]) of the current leader, or (None, None)."""
+        if self.leader is not None:
+            t, state, robot = self.leader
+            if robot == self.leader_robot():
+                return state, t
+        return None, None
+
+    def obstacles(self):
+        """limit_cycle.Obstacle list: the static discs, then the other robots (kind 'robot'
+        or 'failed', see the module docstring)."""
+        members = (set(self.table.slots) | set(self.table.standby)
+                   if self.table is not None else None)
+        obs = list(self.static_obstacles)
+        for robot, (x, y) in self.others.items():
+            kind = 'robot' if members is None or robot in members else 'failed'
+            obs.append(Obstacle(robot, x, y, self.radius, kind))
+        return obs

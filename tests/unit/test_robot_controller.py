@@ -1,0 +1,159 @@
+"""formation_control.robot_controller: what the controller node does per pose and between poses."""
+import math
+
+import pytest
+
+from formation_control import health as hm
+from formation_control.posture import LeaderState
+from formation_control.profiles import get_profile
+from formation_control.robot_controller import HeartbeatClock, RobotController
+from formation_control.roles import RoleTable
+from formation_control.scenario import ScenarioError, parse
+
+SCENARIO = {'name': 'unit', 'robots': ['robot0', 'robot1', 'robot2', 'robot3'],
+            'profile': 'generic', 'formation': 'rhombus',
+            'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180},
+            'obstacles': [{'x': 0.0, 'y': -4.0, 'r': 0.14}], 'duration': 60}
+START = (4.0, 0.0, math.pi / 2)           # on the circle at t = 0, heading along it
+TABLE = RoleTable(epoch=1, slots=('robot0', 'robot1', 'robot2', 'robot3'))
+
+
+def make(name='robot0', static_roles=False, pose_timeout=0.5):
+    return RobotController(name, parse(dict(SCENARIO)), get_profile('generic'), pose_timeout,
+                           static_roles)
+
+
+def test_a_robot_outside_the_scenario_is_refused():
+    with pytest.raises(ScenarioError, match='robot9'):
+        make('robot9')
+
+
+def test_without_a_role_it_holds_still():
+    rc = make()
+    tick = rc.on_pose(1.0, START)
+    assert tick.role == -1 and tick.out.mode == 'waiting' and tick.cmd == (0.0, 0.0)
+    assert tick.leader_state is None
+    assert tick.status == (hm.OK, '')
+    assert tick.notes == [(False, 'waiting (no role) at t = 1.00 s')]
+
+
+def test_the_leader_tracks_the_reference_and_publishes_its_state():
+    rc = make(static_roles=True)
+    tick = rc.on_pose(0.0, START)
+    assert tick.role == 0 and tick.epoch == 0 and tick.out.mode == 'tracking'
+    assert tick.cmd[0] > 0.05 and tick.cmd == (tick.out.v, tick.out.w)
+    assert tick.leader_state.x == pytest.approx(4.0)
+    assert rc.on_pose(0.05, START).notes == []            # same mode: nothing to log
+
+
+def test_the_leader_state_is_filtered_with_the_previous_command():
+    rc = make(static_roles=True)
+    calls = []
+    real = rc.core.leader_state
+    rc.core.leader_state = lambda t, pose, v, w: calls.append((v, w)) or real(t, pose, v, w)
+    first = rc.on_pose(0.0, START)
+    rc.on_pose(0.05, START)
+    assert calls == [(0.0, 0.0), first.cmd]
+
+
+def test_a_follower_heads_for_its_slot_with_the_leaders_state():
+    rc = make('robot1')
+    rc.on_roles(TABLE)
+    tick = rc.on_pose(1.0, (3.0, -1.0, math.pi / 2))
+    assert tick.role == 1 and tick.out.mode == 'waiting'
+    assert tick.notes == [(False, 'waiting (no fresh leader state) at t = 1.00 s')]
+    rc.on_leader_state('robot0', 1.0, LeaderState(4.0, 0.0, math.pi / 2, 0.14, 0.035))
+    tick = rc.on_pose(1.05, (3.0, -1.0, math.pi / 2))
+    assert tick.out.mode == 'tracking' and tick.cmd[0] > 0.0 and tick.leader_state is None
+    assert tick.notes == [(False, 'tracking at t = 1.05 s')]
+
+
+def test_an_older_role_table_changes_nothing():
+    rc = make('robot1')
+    assert rc.on_roles(RoleTable(epoch=3, slots=('robot1', 'robot2', 'robot3', ''))) == [
+        (False, 'role -1 -> 0 (epoch 3)')]
+    assert rc.on_roles(TABLE) == []                      # epoch 1 < 3: a late delivery
+    assert rc.heartbeat()['role'] == 0 and rc.heartbeat()['epoch'] == 3
+    assert rc.on_roles(RoleTable(epoch=3, slots=('robot1', 'robot2', 'robot3', ''))) == []
+
+
+def test_a_non_finite_pose_is_ignored():
+    rc = make(static_roles=True)
+    assert rc.on_pose(1.0, (float('nan'), 0.0, 0.0)) is None
+    assert rc.snapshot() == (None, 0, None)
+    assert rc.check(1.0)[0] == (hm.OK, 'waiting for the first pose')
+    assert rc.check(1.6)[0] == (hm.NO_POSE, 'pose older than 0.50 s')
+
+
+def test_no_driver_stops_the_robot():
+    rc = make(static_roles=True)
+    rc.on_driver_status(0.0, hm.DIAG_ERROR, 'no reply')
+    tick = rc.on_pose(0.0, START)
+    assert tick.status == (hm.NO_DRIVER, 'driver ERROR: no reply')
+    assert tick.notes[0] == (True, 'driver ERROR: no reply: robot stopped (NO_DRIVER)')
+    assert tick.cmd == (0.0, 0.0) and tick.out.v > 0.05       # computed, not sent
+    assert tick.state_fields()['v'] == 0.0
+    rc.on_driver_status(0.05, hm.DIAG_OK, '')
+    tick = rc.on_pose(0.05, START)
+    assert tick.status == (hm.OK, '') and tick.cmd[0] > 0.05
+    assert tick.notes == [(False, 'OK again (was NO_DRIVER)')]
+
+
+def test_the_watchdog_between_poses():
+    rc = make(static_roles=True)
+    assert rc.check(5.0) == ((hm.OK, 'waiting for the first pose'), [])
+    rc.on_pose(5.1, START)
+    assert rc.check(5.5) == ((hm.OK, ''), [])
+    assert rc.check(5.7) == ((hm.NO_POSE, 'pose older than 0.50 s'),
+                             [(True, 'pose older than 0.50 s: robot stopped (NO_POSE)')])
+    assert rc.check(5.8) == ((hm.NO_POSE, 'pose older than 0.50 s'), [])   # said once
+    assert rc.heartbeat() == dict(role=0, epoch=0, health=hm.NO_POSE,
+                                  reason='pose older than 0.50 s')
+    assert rc.on_pose(5.9, START).notes[0] == (False, 'OK again (was NO_POSE)')
+
+
+def test_state_fields_carry_the_reference_the_errors_and_the_cycle():
+    rc = make(static_roles=True)
+    f = rc.on_pose(0.0, (4.1, 0.0, math.pi / 2)).state_fields()
+    assert (f['role'], f['epoch'], f['mode'], f['obstacle']) == (0, 0, 'tracking', '')
+    assert (f['xd'], f['yd']) == pytest.approx((4.0, 0.0))
+    assert f['ex'] == pytest.approx(0.0, abs=1e-9) and f['ey'] == pytest.approx(0.1)
+    assert 'cycle_rc' not in f
+    # on the circle 0.3 m before the static obstacle at (0, -4) (reached at t = 135 s), heading
+    # for it, inside its region of influence: avoiding, with its cycle
+    t = 135.0 - 0.3 / (2 * math.pi * 4.0 / 180)
+    f = rc.on_pose(t, (-0.3, -4.0, 0.0)).state_fields()
+    assert f['mode'] == 'avoiding' and f['obstacle'] == 'obstacle0'
+    assert (f['cycle_x'], f['cycle_y']) == (0.0, -4.0) and f['cycle_rc'] > 0.14
+
+
+def test_snapshot_for_rviz():
+    rc = make('robot2')
+    rc.on_roles(TABLE)
+    tick = rc.on_pose(1.0, START)
+    pose, role, out = rc.snapshot()
+    assert pose == START and role == 2 and out is tick.out
+
+
+# -- heartbeat clock ------------------------------------------------------------------------
+def test_heartbeat_clock_period_of_simulated_time():
+    c = HeartbeatClock(0.05)
+    assert c.due(10.0, 100.0, -1.0)                 # the first one at once
+    assert not c.due(10.02, 100.001, 10.0)
+    assert c.due(10.05, 100.002, 10.0)
+
+
+def test_heartbeat_clock_while_time_is_held():
+    c = HeartbeatClock(0.05)
+    assert c.due(7.0, 100.0, -1.0)
+    assert not c.due(7.0, 100.1, 7.0)
+    assert c.due(7.0, 100.2, 7.0)                   # 0.2 s of wall time
+    assert not c.due(7.0, 100.3, 7.0)
+
+
+def test_heartbeat_clock_when_time_goes_back():
+    c = HeartbeatClock(0.05)
+    assert c.due(40.0, 100.0, -1.0)
+    assert c.due(0.0, 100.01, 40.0)                  # t = 0 after t = 40: at once
+    assert not c.due(0.0, 100.02, 0.0)
+    assert c.due(40.0, 100.03, 0.0)                  # and at t = 40 again

@@ -1,0 +1,143 @@
+"""formation_control.team_view: the role, leader state and obstacles one controller acts on."""
+from types import SimpleNamespace
+
+from formation_control.posture import LeaderState
+from formation_control.roles import RoleTable
+from formation_control.team_view import TeamView
+
+ROBOTS = ['robot0', 'robot1', 'robot2', 'robot3', 'robot4']   # join order; 4 roles
+RR = 0.105
+
+
+def view(name='robot2', static_roles=False, obstacles=((5.0, 5.0, 0.14),)):
+    return TeamView(name, ROBOTS, 4, RR, obstacles, static_roles)
+
+
+def table(epoch, slots, standby=()):
+    return RoleTable(epoch=epoch, slots=slots, standby=standby)
+
+
+STATE = LeaderState(1.0, 2.0, 0.5, 0.2, 0.05)
+
+
+# -- role and epoch -------------------------------------------------------------------------
+def test_no_role_before_any_table_unless_static_roles():
+    assert view().role_epoch() == (-1, 0)
+    assert view(static_roles=True).role_epoch() == (2, 0)         # the join order
+    assert view('robot4', static_roles=True).role_epoch() == (-1, 0)   # beyond the 4 roles
+
+
+def test_role_and_epoch_from_the_newest_table():
+    v = view(static_roles=True)
+    assert v.on_roles(table(3, ['robot1', 'robot2', 'robot3', ''])) == (2, 1)
+    assert v.role_epoch() == (1, 3)
+    assert v.on_roles(table(4, ['robot1', 'robot3', '', ''], ['robot2'])) == (1, -1)
+    assert v.role_epoch() == (-1, 4)                               # on standby: no role
+
+
+def test_an_older_table_is_ignored():
+    """A late table (older epoch) must not take the robot back to an old role (and must not
+    raise: the controller's on_roles used to hit an unassigned local there)."""
+    v = view()
+    v.on_roles(table(5, ['robot2', 'robot0', 'robot1', 'robot3']))
+    assert v.on_roles(table(4, ['robot0', 'robot1', 'robot2', 'robot3'])) is None
+    assert v.role_epoch() == (0, 5)
+    assert v.leader_robot() == 'robot2'
+
+
+def test_the_same_epoch_again_replaces_the_table():
+    v = view()
+    v.on_roles(table(5, ['robot0', 'robot1', 'robot2', 'robot3']))
+    assert v.on_roles(table(5, ['robot0', 'robot1', 'robot2', 'robot3'])) == (2, 2)
+    assert v.role_epoch() == (2, 5)
+
+
+def test_takes_role_table_messages_too():
+    msg = SimpleNamespace(epoch=2, slots=['robot2', 'robot0', '', ''], standby=[])
+    v = view()
+    assert v.on_roles(msg) == (-1, 0)
+    assert v.role_epoch() == (0, 2)
+
+
+# -- leader state ---------------------------------------------------------------------------
+def test_only_the_current_leaders_state_counts():
+    v = view()
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    v.on_leader_state('robot1', 3.0, STATE)         # not the leader (e.g. the one before)
+    assert v.leader_state() == (None, None)
+    v.on_leader_state('robot0', 3.1, STATE)
+    assert v.leader_state() == (STATE, 3.1)
+    v.on_roles(table(2, ['robot1', 'robot2', 'robot3', '']))   # robot0 failed
+    assert v.leader_state() == (None, None)         # its last state no longer counts
+    v.on_leader_state('robot1', 3.2, STATE)
+    assert v.leader_state() == (STATE, 3.2)
+
+
+def test_without_a_table_the_join_orders_first_robot_leads():
+    v = view()
+    v.on_leader_state('robot1', 1.0, STATE)
+    assert v.leader_state() == (None, None)
+    v.on_leader_state('robot0', 1.5, STATE)
+    assert v.leader_state() == (STATE, 1.5)
+
+
+def test_a_robot_ignores_its_own_leader_state():
+    v = view('robot0')
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    v.on_leader_state('robot0', 1.0, STATE)
+    assert v.leader is None and v.leader_state() == (None, None)
+
+
+def test_no_leader_while_role_0_is_vacant():
+    v = view()
+    v.on_roles(table(1, ['', '', '', '']))
+    v.on_leader_state('robot0', 1.0, STATE)
+    assert v.leader_robot() == '' and v.leader_state() == (None, None)
+
+
+# -- obstacles ------------------------------------------------------------------------------
+def by_name(obstacles):
+    return {o.name: o for o in obstacles}
+
+
+def test_static_discs_come_first():
+    v = view(obstacles=[(5.0, 5.0, 0.14), (1.0, -2.0, 0.3)])
+    v.on_pose('robot0', 0.0, 0.0)
+    obs = v.obstacles()
+    assert [(o.name, o.x, o.y, o.radius, o.kind) for o in obs[:2]] == [
+        ('obstacle0', 5.0, 5.0, 0.14, 'static'), ('obstacle1', 1.0, -2.0, 0.3, 'static')]
+    assert obs[2].name == 'robot0'
+
+
+def test_other_robots_are_robots_before_any_table():
+    v = view()
+    v.on_pose('robot0', 1.0, 2.0)
+    v.on_pose('robot4', 3.0, 4.0)
+    obs = by_name(v.obstacles())
+    assert (obs['robot0'].x, obs['robot0'].y, obs['robot0'].radius) == (1.0, 2.0, RR)
+    assert obs['robot0'].kind == obs['robot4'].kind == 'robot'
+
+
+def test_robots_out_of_the_table_are_failed():
+    v = view()
+    for k, r in enumerate(ROBOTS):
+        v.on_pose(r, float(k), 0.0)
+    v.on_roles(table(2, ['robot1', 'robot2', 'robot3', 'robot4'], []))
+    obs = by_name(v.obstacles())
+    assert 'robot2' not in obs                        # itself
+    assert obs['robot0'].kind == 'failed'             # neither in a slot nor on standby
+    assert obs['robot1'].kind == obs['robot3'].kind == obs['robot4'].kind == 'robot'
+    v.on_roles(table(3, ['robot1', 'robot2', 'robot3', 'robot4'], ['robot0']))
+    assert by_name(v.obstacles())['robot0'].kind == 'robot'     # back, on standby
+    assert by_name(v.obstacles())['robot0'].radius == RR
+
+
+def test_the_last_pose_of_each_robot_counts():
+    v = view()
+    v.on_pose('robot1', 1.0, 1.0)
+    v.on_pose('robot1', 2.0, 3.0)
+    v.on_pose('robot2', 9.0, 9.0)       # its own pose is no obstacle
+    obs = by_name(v.obstacles())
+    assert (obs['robot1'].x, obs['robot1'].y) == (2.0, 3.0)
+    assert set(obs) == {'obstacle0', 'robot1'}
+
