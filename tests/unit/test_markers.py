@@ -6,14 +6,15 @@ import pytest
 from geometry_msgs.msg import Point
 from visualization_msgs.msg import Marker
 
-from formation_sim import markers as mk
+from formation_control.colours import NO_ROLE_COLOUR, ROLE_COLOURS, role_colour
 from formation_control.trajectories import make_trajectory
+from formation_sim import markers as mk
 
 
-def test_role_colour():
-    assert mk.role_colour(0) == (1.0, 0.8, 0.0)
-    assert mk.role_colour(len(mk.ROLE_COLOURS) + 1) == mk.ROLE_COLOURS[1]
-    assert mk.role_colour(-1) == mk.NO_ROLE_COLOUR
+def test_role_colour_cycles_through_the_roles_and_greys_no_role():
+    assert role_colour(0) == (1.0, 0.8, 0.0)
+    assert role_colour(len(ROLE_COLOURS) + 1) == ROLE_COLOURS[1]
+    assert role_colour(-1) == NO_ROLE_COLOUR
 
 
 def test_circle_reference_is_one_closed_lap_on_the_circle():
@@ -162,12 +163,12 @@ def test_team_markers_leader_ring_trails_and_a_failed_robot():
     ring = out[('leader', 0)]
     assert ring.action == Marker.ADD and len(ring.points) == 33
     assert all(math.hypot(p.x - 4.0, p.y) == pytest.approx(1.7 * RR) for p in ring.points)
-    assert rgba(ring) == pytest.approx(mk.ROLE_COLOURS[0] + (1.0,))
+    assert rgba(ring) == pytest.approx(ROLE_COLOURS[0] + (1.0,))
     # robot0 failed (neither in a slot nor on standby): grey trail, its four markers at 10 * 0
     assert rgba(out[('trails', 0)]) == pytest.approx(mk.FAILED_COLOUR + (0.5,))
     assert [(p.x, p.y, p.z) for p in out[('trails', 0)].points] == [(0, 0, mk.TRAIL_Z),
                                                                      (1, 0, mk.TRAIL_Z)]
-    assert rgba(out[('trails', 1)]) == pytest.approx(mk.ROLE_COLOURS[0] + (0.5,))   # leader
+    assert rgba(out[('trails', 1)]) == pytest.approx(ROLE_COLOURS[0] + (0.5,))   # leader
     assert out[('failed', 0)].action == Marker.ADD
     assert (out[('failed', 0)].pose.position.x, out[('failed', 0)].pose.position.y) == (3.0, -1.0)
     assert out[('failed', 2)].text == 'robot0 failed'

@@ -11,7 +11,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
-from formation_control.paths import DEFAULT_SCENARIO, FORMATIONS_FILE, SCENARIO_DIR  # noqa: F401
+from formation_control.paths import FORMATIONS_FILE, SCENARIO_DIR
 from formation_control.posture import LeaderState, desired_posture, slot_position
 from formation_control.profiles import get_profile
 from formation_control.schema import ScenarioError, check_keys, fail, load_yaml, number  # noqa: F401 (ScenarioError re-exported)

@@ -11,7 +11,7 @@ from collections import deque
 from visualization_msgs.msg import Marker
 
 from formation_control import rviz_markers as rm
-from formation_control.colours import NO_ROLE_COLOUR, ROLE_COLOURS, role_colour  # noqa: F401 (re-exported)
+from formation_control.colours import ROLE_COLOURS, role_colour
 from formation_control.limit_cycle import Obstacle
 from formation_control.rviz_markers import ring_points   # (also mk.ring_points)
 

@@ -1,12 +1,12 @@
 """A recorded run (``run.bag``) as arrays, for metrics and plots.
 
-``load_run`` reads the bag with the rosbag API (no master needed; the import is deferred so
-the rest of the core stays importable without ROS).
+``load_run`` reads the bag with the rosbag API (no master needed).
 """
 from dataclasses import dataclass, field
 from typing import Dict, List
 
 import numpy as np
+import rosbag
 
 from formation_control.angles import yaw_from_quaternion
 
@@ -46,7 +46,6 @@ class Run:
 
 
 def load_run(bag_path, robots):
-    import rosbag
     gt = {r: [] for r in robots}
     st = {r: [] for r in robots}
     run = Run()

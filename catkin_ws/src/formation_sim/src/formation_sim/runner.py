@@ -3,16 +3,26 @@ record`` and ``launch/team.launch`` with simulated time held at 0; time resumes 
 controller is up, and is paused around each event (``/sim/pause_at``) so process start-up and
 ``rosnode kill`` cost no simulated time.
 
-rospy and the other ROS client modules are imported once this runner's master is set in the
-environment.
+The ROS client reads ROS_MASTER_URI when it connects, so the runner sets its own master's
+address in the environment before its first call (``start_team``).
 """
 import os
 import subprocess
 import threading
 import time
+import xmlrpc.client
 
+import rosgraph
+import rosnode
+import rospy
+from std_msgs.msg import Float64
+from std_srvs.srv import Empty
+
+from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
+from formation_sim.msg import SimStats
 from formation_sim.processes import free_port, stop_group
+from formation_sim.srv import RobotFault
 
 # The checkout: launch/ sits at its top, three levels above formation_control's package folder
 # (catkin_ws/src/formation_control); the launch files are not installed.
@@ -110,8 +120,6 @@ class Runner:
     @staticmethod
     def links(node):
         """A node's live TCP connections from its own bus info: {(direction, topic, peer)}."""
-        import xmlrpc.client
-        import rosgraph
         try:
             uri = rosgraph.Master('/scenario_runner').lookupNode(node)
             code, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo('/scenario_runner')
@@ -151,12 +159,7 @@ class Runner:
         """Master, this runner's node, the recorder and team.launch; returns the bag path."""
         self.start(['rosmaster', '--core', '-p', str(self.port), '-w', '16'], 'master')
         os.environ.update(self.env)
-        import rosgraph
         self.wait(lambda: rosgraph.Master('/runner').is_online(), 20, 'the ROS master')
-        import rospy
-        from std_msgs.msg import Float64
-        from formation_control.msg import Heartbeat, RoleTable
-        from formation_sim.msg import SimStats
         rospy.set_param('/use_sim_time', True)
         rospy.init_node('scenario_runner', disable_signals=True)
         rospy.Subscriber('/team/heartbeat', Heartbeat, self.on_beat, queue_size=100)
@@ -186,9 +189,6 @@ class Runner:
 
     def play(self):
         """Simulated time up to each event (done while time is paused), then to the end."""
-        import rospy
-        from std_msgs.msg import Float64
-        from std_srvs.srv import Empty
         resume = rospy.ServiceProxy('/sim/resume', Empty)
         stops = [(e.t, e) for e in self.scn.events] + [(self.scn.duration, None)]
         for t_stop, event in stops:
@@ -199,7 +199,6 @@ class Runner:
                 self.do_event(event)
 
     def stop(self):
-        import rospy
         for p in list(self.procs):
             if p.name.startswith('rosbag'):
                 stop_group(p, 30)        # SIGINT: rosbag closes the bag properly
@@ -226,9 +225,6 @@ class Runner:
 
     # -- events -----------------------------------------------------------------------------
     def do_event(self, e):
-        import rosnode
-        import rospy
-        from formation_sim.srv import RobotFault
         self.log('event at t = %g s: %s %s' % (e.t, e.kind, e.target))
         if e.kind in ('kill', 'kill_node'):
             node = '/%s/controller' % e.target if e.kind == 'kill' else e.target
