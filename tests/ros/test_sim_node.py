@@ -51,11 +51,12 @@ def test_driven_robot_traces_the_arc_of_its_applied_command(ros):
     start_sim(ros, robots=1, speedup=4, initial_poses='{robot0: {x: 1.0, y: 2.0, theta_deg: 0}}')
     gt = Recorder('/robot0/ground_truth', Odometry)
     drv = Driver('robot0', 0.1, 0.5)
-    gt.wait_count(200, 60)
+    # 150 samples of the driven robot, however long the first command takes to arrive
+    wait_until(lambda: sum(m.twist.twist.linear.x > 0 for m in gt.snapshot()) > 150, 60,
+               what='150 ground-truth samples while driven')
     drv.stop()
     msgs = gt.snapshot()
     moving = [m for m in msgs if m.twist.twist.linear.x > 0]
-    assert len(moving) > 150
     v, w = moving[-1].twist.twist.linear.x, moving[-1].twist.twist.angular.z
     assert v == pytest.approx(0.1) and w == pytest.approx(0.5)
     assert moving[0].child_frame_id == 'robot0/base_link' and moving[0].header.frame_id == 'world'

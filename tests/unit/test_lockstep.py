@@ -122,3 +122,33 @@ def test_team_wait_gives_up_at_the_deadline_naming_the_silent_robots():
 
 def test_team_wait_of_an_empty_team_ends_at_once():
     assert TeamWait([], 60.0).over(0.0) == []
+
+
+def test_a_stalled_robot_is_waited_for_past_the_timeout_while_its_node_is_alive():
+    """A stall slows simulated time and never removes a robot: past the timeout the robot whose
+    connection is open (stalled) is still waited for; the one whose connection closed
+    (killed) is given up."""
+    ls = team('a', 'b', 'c', timeout=1.0)
+    poses(ls, 0.1, ('a', 'b', 'c'))
+    ls.on_command('a')
+    alive = {'b': True, 'c': False}.get
+    assert ls.waiting(10.0, alive)
+    assert ls.waiting(12.0, alive)            # c given up, b (stalled) still waited for
+    assert ls.active == {'a', 'b'} and ls.awaiting == {'b'}
+    assert ls.waiting(40.0, alive)            # as long as it takes
+    ls.on_command('b')                        # b resumes and answers
+    assert not ls.waiting(40.1, alive)
+    assert ls.end_wait() == (['c'], False)
+    assert ls.active == {'a', 'b'}
+
+
+def test_a_stalled_role_manager_is_waited_for_and_a_dead_one_given_up():
+    ls = team('a')
+    ls.on_heard(['a'], [0.0])
+    poses(ls, 1.0, ('a',))
+    ls.on_command('a')                        # answered, but the manager has not heard it
+    assert ls.waiting(0.0, lambda name: True)
+    assert ls.waiting(5.0, lambda name: True)             # stalled manager: wait
+    assert not ls.waiting(5.1, lambda name: name != '/team/role_manager')   # gone: give up
+    assert ls.end_wait() == ([], True)
+    assert not ls.blocked()                   # until its next report

@@ -3,10 +3,14 @@
 ``Lockstep`` (the simulator's ``~sync``): after poses at simulated time t go out, time waits
 until every active robot (one that has sent a command) has answered with a command, and the
 role manager's ``/team/role_manager/heard`` report (robot -> newest heartbeat stamp it
-processed) covers the active robots up to t - HEARD_SLACK. A robot that does not answer within
-``timeout`` wall seconds of the start of a wait (a killed controller) is no longer waited for
-until it sends a command again; a role manager that does not catch up in that time (one that
-is restarting) is no longer waited for until its next report.
+processed) covers the active robots up to t - HEARD_SLACK. A robot that has not answered
+``timeout`` wall seconds after the start of a wait is given up (no longer waited for until it
+sends a command again) only when it is gone: with an ``alive`` test (the node: whether the
+robot's command connection is still open), a stalled controller (a loaded computer, SIGSTOP)
+keeps its connection and is waited for as long as it takes, so a stall slows simulated time
+and never removes a robot, while a killed one's connection closes and it is given up; without
+one, every robot late at the timeout is. The role manager likewise (``alive(MANAGER)``): a
+restarting one is given up until its next report.
 
 ``TeamWait`` (the simulator's ``~wait_for_team``): time is held at 0 until every robot has sent
 a heartbeat, or until a wall deadline, so that a team whose controllers start slowly starts
@@ -17,6 +21,7 @@ The callers serialise the calls (the simulator holds its lock).
 import math
 
 HEARD_SLACK = 0.08   # [s] heartbeats are at least 20 Hz: 0.05 s apart, plus polling
+MANAGER = '/team/role_manager'   # the name ``alive`` is asked about for the role manager
 
 
 class Lockstep:
@@ -31,6 +36,8 @@ class Lockstep:
         self.manager_synced = False   # a report has come since the last give-up
         self.heard_due = None    # the role manager must have heard the active robots up to this
         self._deadline = None    # [s wall] of the wait in progress
+        self._gone = []          # robots given up during the wait in progress
+        self._manager_gone = False
 
     def on_command(self, robot):
         """``robot`` sent a command: it answered, and is waited for from now on."""
@@ -60,25 +67,41 @@ class Lockstep:
         """Whether time must wait: answers outstanding or the role manager behind."""
         return bool(self.awaiting) or self.manager_behind()
 
-    def waiting(self, wall):
+    def waiting(self, wall, alive=None):
         """Whether time is still held at wall time ``wall`` [s]: blocked, and the wait (begun
-        at the first call after the last ``end_wait``) is younger than ``timeout``."""
+        at the first call after the last ``end_wait``) younger than ``timeout``, or, past it,
+        blocked by robots (or the role manager) for which ``alive(name)`` is true."""
         if self._deadline is None:
             self._deadline = wall + self.timeout
-        return self.blocked() and wall < self._deadline
+        if not self.blocked():
+            return False
+        if wall < self._deadline:
+            return True
+        if alive is None:
+            return False
+        gone = sorted(r for r in self.awaiting if not alive(r))
+        self._give_up(gone)
+        if self.manager_behind() and not alive(MANAGER):
+            self.manager_synced, self._manager_gone = False, True
+        return self.blocked()
+
+    def _give_up(self, robots):
+        self._gone += robots
+        self.active.difference_update(robots)
+        self.awaiting.difference_update(robots)
 
     def end_wait(self):
-        """Finish a wait (answered or timed out): the robots still owing an answer are no longer
-        waited for, nor a role manager still behind. Returns (those robots sorted, whether the
-        role manager was given up)."""
+        """Finish a wait (answered, given up or stopped): the robots still owing an answer are
+        no longer waited for, nor a role manager still behind. Returns (the robots given up in
+        this wait, sorted; whether the role manager was given up)."""
         self._deadline = None
-        silent = sorted(self.awaiting)
-        self.active -= self.awaiting
-        self.awaiting = set()
-        manager = self.manager_behind()
+        self._give_up(sorted(self.awaiting))
+        gone, self._gone = sorted(self._gone), []
+        manager = self._manager_gone or self.manager_behind()
         if manager:
             self.manager_synced = False
-        return silent, manager
+        self._manager_gone = False
+        return gone, manager
 
 
 class TeamWait:
