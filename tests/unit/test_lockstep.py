@@ -152,3 +152,15 @@ def test_a_stalled_role_manager_is_waited_for_and_a_dead_one_given_up():
     assert not ls.waiting(5.1, lambda name: name != '/team/role_manager')   # gone: give up
     assert ls.end_wait() == ([], True)
     assert not ls.blocked()                   # until its next report
+
+
+def test_a_linked_controller_is_waited_for_from_its_first_pose():
+    """At the start no robot has answered yet: a robot whose controller is linked is waited for
+    from its first pose on, so time does not run ahead before its first answer."""
+    ls = Lockstep(True, 1.0)
+    ls.on_poses('a', 0.0, connected=True)
+    ls.on_poses('b', 0.0, connected=False)    # not linked (yet): not waited for
+    assert ls.active == {'a'} and ls.awaiting == {'a'} and ls.blocked()
+    ls.on_command('a')
+    assert not ls.blocked()
+    assert not Lockstep(False, 1.0).blocked()

@@ -44,9 +44,15 @@ class Lockstep:
         self.active.add(robot)
         self.awaiting.discard(robot)
 
-    def on_poses(self, robot, stamp):
+    def on_poses(self, robot, stamp, connected=False):
         """A pose of ``robot`` taken at simulated time ``stamp`` [s] goes out: an active robot
-        owes an answer, and the role manager its heartbeats up to stamp - HEARD_SLACK."""
+        owes an answer, and the role manager its heartbeats up to stamp - HEARD_SLACK.
+        ``connected``: the robot's controller is linked (its commands reach the simulator), so
+        it is active from its first pose on: otherwise time would run unchecked between the
+        start and its first answer, and a controller slow to answer (a loaded computer) would
+        see its pose go stale."""
+        if self.enabled and connected:
+            self.active.add(robot)
         if self.enabled and robot in self.active:
             self.awaiting.add(robot)
             self.heard_due = stamp - HEARD_SLACK

@@ -39,10 +39,13 @@ class Tick:
 
 class Simulator:
     """The simulator of configuration ``cfg`` (sim_config.SimConfig), created at wall time
-    ``wall`` [s]."""
+    ``wall`` [s]. ``alive(name)``: whether a robot's controller (or, for lockstep.MANAGER, the
+    role manager) is linked to the simulator; None: unknown (lockstep then gives up whoever is
+    late after ``cfg.sync_timeout``)."""
 
-    def __init__(self, cfg, wall):
+    def __init__(self, cfg, wall, alive=None):
         self.cfg = cfg
+        self.alive = alive
         self.world = cfg.make_world()
         self.sensor = PoseSensor(cfg.robots, cfg.pose_noise_xy, cfg.pose_noise_theta,
                                  cfg.pose_latency, cfg.pose_dropout, cfg.seed)
@@ -111,12 +114,12 @@ class Simulator:
     # -- lockstep -----------------------------------------------------------------------
     def wait_for_answers(self, clock, sleep, stop, poll=0.0002):
         """Hold until the answers to the last poses and the role manager's report are in, or
-        ``cfg.sync_timeout`` passed on ``clock()`` [s wall], or ``stop()``; polls every ``poll``
-        s with ``sleep``. Returns (robots no longer waited for, whether the role manager is no
-        longer waited for)."""
+        ``cfg.sync_timeout`` passed on ``clock()`` [s wall] and who is late is gone (``alive``),
+        or ``stop()``; polls every ``poll`` s with ``sleep``. Returns (robots no longer waited
+        for, whether the role manager is no longer waited for)."""
         while not stop():
             with self.lock:
-                if not self.lockstep.waiting(clock()):
+                if not self.lockstep.waiting(clock(), self.alive):
                     break
             sleep(poll)
         with self.lock:
@@ -162,7 +165,8 @@ class Simulator:
         if tick.poses:
             with self.lock:   # noted before the poses go out, so an answer cannot come first
                 for s in tick.poses:
-                    self.lockstep.on_poses(s.robot, s.stamp)
+                    self.lockstep.on_poses(s.robot, s.stamp,
+                                           self.alive is not None and self.alive(s.robot))
         return tick
 
     def delay(self, t, wall):

@@ -1,0 +1,60 @@
+"""A slow computer slows simulated time and never removes a robot (lockstep, team.launch
+sync:=true): a controller stopped with SIGSTOP for 2 s of wall time and resumed keeps its role,
+while a controller killed meanwhile is detected as before."""
+import os
+import signal
+import time
+import xmlrpc.client
+
+import rosgraph
+import rosnode
+
+from formation_control.msg import Heartbeat, RoleTable
+from harness import Recorder, wait_until
+
+
+def node_pid(node):
+    uri = rosgraph.Master('/pytest_probe').lookupNode(node)
+    return xmlrpc.client.ServerProxy(uri).getPid('/pytest_probe')[2]
+
+
+def sim_time(beats):
+    """Simulated time as robot0 reports it (a heartbeat on every pose: no lag to speak of)."""
+    msgs = [b for b in beats.snapshot()[-50:] if b.robot == 'robot0']
+    return msgs[-1].header.stamp.to_sec() if msgs else 0.0
+
+
+def test_a_stalled_controller_keeps_its_role_and_a_killed_one_is_detected(ros):
+    roles = Recorder('/team/roles', RoleTable)
+    beats = Recorder('/team/heartbeat', Heartbeat)
+    try:
+        ros.launch('team.launch', speedup=0)
+        wait_until(lambda: sim_time(beats) > 10.0, 120, what='10 s of simulated time')
+        assert [list(t.slots) for t in roles.snapshot()][-1] == [
+            'robot0', 'robot1', 'robot2', 'robot3']
+        epoch = roles.snapshot()[-1].epoch
+        pid = node_pid('/robot2/controller')
+        t_stop = sim_time(beats)
+        os.kill(pid, signal.SIGSTOP)
+        try:
+            time.sleep(2.0)            # the stall itself: 2 s of wall time
+            stalled_for = sim_time(beats) - t_stop
+        finally:
+            os.kill(pid, signal.SIGCONT)
+        assert stalled_for < 0.2, stalled_for      # simulated time waited for the stalled robot
+        t_resume = sim_time(beats)
+        wait_until(lambda: sim_time(beats) > t_resume + 10.0, 120,
+                   what='10 s of simulated time after the stall')
+        assert roles.snapshot()[-1].epoch == epoch, [list(t.slots) for t in roles.snapshot()]
+        bad = [(b.robot, b.health, b.reason) for b in beats.snapshot() if b.health != Heartbeat.OK]
+        assert not bad, bad[:5]
+
+        rosnode.kill_nodes(['/robot3/controller'])
+        wait_until(lambda: list(roles.snapshot()[-1].slots) == ['robot0', 'robot1', 'robot2', ''],
+                   60, what='the role table without robot3')
+        table = roles.snapshot()[-1]
+        last = max(b.header.stamp.to_sec() for b in beats.snapshot() if b.robot == 'robot3')
+        assert 0.0 < table.header.stamp.to_sec() - last <= 0.3
+    finally:
+        for rec in (roles, beats):
+            rec.close()
