@@ -6,9 +6,12 @@ Rows:
       ground truth at 30 Hz, one subscriber per ground-truth topic in a separate process,
       localization none, watchdog off so one command keeps each robot moving);
   physics step: wall time of World.step (pure module) per step;
-  speedup: achieved against requested real-time factor, 4 robots;
+  speedup: achieved against requested real-time factor, 4 robots (simulated time of the first
+      and last /sim/stats of the window, each against its arrival time);
   controller update: FormationController.step (pure module), follower with 3 robot obstacles;
   pose -> cmd_vel latency through ROS (median, p99), 4 and 32 controllers, speedup 1;
+  Ctrl-C: wall time from SIGINT to roslaunch's exit, team.launch robots:=6 (roslaunch escalates
+      to SIGTERM after 15 s; tests/ros/test_shutdown.py checks the stop is clean);
   S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible);
   S4 failure cases (thesis section 4.3): detection latency (last heartbeat of the killed robot
       to the first role table without it) and re-formation time (every follower within 5 cm of
@@ -16,6 +19,7 @@ Rows:
 """
 import json
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -106,13 +110,21 @@ def sim_rtf(env, n, speedup, measure=8.0, extra=()):
     deadline = time.monotonic() + 60
     while (not got or got[-1][1].sim_time < 1.0) and time.monotonic() < deadline:
         time.sleep(0.1)
-    t0, s0 = time.monotonic(), got[-1][1].sim_time
+    start = len(got) - 1
     time.sleep(measure)
-    t1, s1 = time.monotonic(), got[-1][1].sim_time
     sub.unregister()
     for p in reversed(procs):
         p.stop()
-    return (s1 - s0) / (t1 - t0)
+    return stats_rate(got[start:])
+
+
+def stats_rate(samples):
+    """Simulated seconds per wall second between the first and the last of ``samples`` [(arrival
+    wall time, SimStats)]. /sim/stats comes once a wall second: each sim_time is paired with its
+    own arrival, not with the instant it is read (a reading up to 1 s stale at the end of 6 s
+    made speedup 1 read anywhere from 0.84x to 1.01x while /clock kept real time exactly)."""
+    (w0, m0), (w1, m1) = samples[0], samples[-1]
+    return (m1.sim_time - m0.sim_time) / (w1 - w0) if w1 > w0 else float('nan')
 
 
 def latency(env, n):
@@ -153,6 +165,38 @@ def latency(env, n):
     return 1e3 * statistics.median(lat), 1e3 * lat[min(len(lat) - 1, int(0.99 * len(lat)))]
 
 
+def shutdown_time(env, n):
+    """Wall seconds from SIGINT (Ctrl-C) to roslaunch's exit, a running team of ``n`` robots."""
+    import rosgraph
+    from formation_sim.msg import SimStats
+    import rospy
+    nodes = {'/sim', '/team/bringup', '/team/role_manager'} | {
+        '/robot%d/controller' % i for i in range(n)}
+    got = []
+    sub = rospy.Subscriber('/sim/stats', SimStats, lambda m: got.append(m.sim_time))
+    proc = env.launch('team.launch', 'stop%d' % n, robots=n)
+    master = rosgraph.Master('/bench')
+
+    def registered():
+        pubs, subs, srvs = master.getSystemState()
+        return {node for _, names in pubs + subs + srvs for node in names}
+    deadline = time.monotonic() + 120
+    while (not nodes <= registered() or not got or got[-1] < 2.0) and \
+            time.monotonic() < deadline:
+        time.sleep(0.2)
+    sub.unregister()
+    t0 = time.monotonic()
+    os.killpg(proc.popen.pid, signal.SIGINT)
+    try:
+        proc.popen.wait(60)
+        took = time.monotonic() - t0
+    except subprocess.TimeoutExpired:
+        took = float('nan')
+    clean = 'escalating' not in proc.output()
+    proc.stop()
+    return took, clean
+
+
 def bench_ros():
     tmp = tempfile.mkdtemp(prefix='fc_bench_')
     env = RosEnv(tmp, 'bench')
@@ -173,6 +217,10 @@ def bench_ros():
             med, p99 = latency(env, n)
             row('pose -> cmd_vel latency, %d robots' % n, '%.2f / %.2f' % (med, p99), 'ms',
                 'median / p99, team.launch speedup 1')
+        took, clean = shutdown_time(env, 6)
+        row('Ctrl-C to roslaunch exit, 6 robots', '%.1f' % took, 's',
+            'SIGINT to roslaunch, team.launch robots:=6; %s' % (
+                'no escalation' if clean else 'roslaunch ESCALATED to SIGTERM/SIGKILL'))
     finally:
         env.shutdown()
 
