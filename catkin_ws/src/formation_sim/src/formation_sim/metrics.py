@@ -16,6 +16,7 @@ from formation_control.posture import slot_position
 
 STALE = 3.0          # [s] a robot whose last report is older has no role (kills end a role at
                      # once, see Timeline; rosbag may lose ~2 s of reports on a loaded machine)
+GT_GAP = 0.1         # [s] longest gap in a ground truth drawn as one line (plots)
 REFORM_TOL = 0.05    # [m]
 REFORM_HOLD = 5.0    # [s]
 
