@@ -157,3 +157,16 @@ def test_heartbeat_clock_when_time_goes_back():
     assert c.due(0.0, 100.01, 40.0)                  # t = 0 after t = 40: at once
     assert not c.due(0.0, 100.02, 0.0)
     assert c.due(40.0, 100.03, 0.0)                  # and at t = 40 again
+
+
+def test_heartbeats_go_on_in_wall_time_while_time_is_held_after_a_pose_ahead_of_the_clock():
+    """A pose tick stamped 20.033 s sent the last heartbeat while /clock says 20.02 s and time
+    is held (lockstep waiting for the role manager): heartbeats must still come every 0.2 s of
+    wall time, or the role manager never hears the robot and the wait never ends."""
+    c = HeartbeatClock(0.05)
+    assert c.due(20.00, 100.0, 19.95)          # a heartbeat at 20.00
+    assert not c.due(20.02, 100.01, 20.033)    # a pose tick sent one stamped 20.033
+    assert not c.due(20.02, 100.1, 20.033)
+    assert c.due(20.02, 100.25, 20.033)        # held for 0.2 s of wall time: send
+    assert not c.due(20.02, 100.3, 20.02)
+    assert c.due(20.02, 100.46, 20.02)

@@ -166,12 +166,17 @@ class HeartbeatClock:
     def __init__(self, period, wall_period=0.2):
         self.period, self.wall_period = float(period), float(wall_period)
         self.last_sim, self.last_wall = None, 0.0
+        self.prev_now = None        # ``now`` at the previous call
 
     def due(self, now, wall, last_sent):
         """True when a heartbeat is due at simulated time ``now``, wall time ``wall`` (a
-        monotonic clock), the last one sent stamped ``last_sent``; a True counts as sent."""
+        monotonic clock), the last one sent stamped ``last_sent``; a True counts as sent.
+        Held means: ``now`` has not moved since the previous call (not since the last send,
+        which a pose tick may have stamped ahead of /clock: lockstep then waited for
+        heartbeats that never came)."""
+        held, self.prev_now = now == self.prev_now, now
         due = (self.last_sim is None or now >= last_sent + self.period or now < self.last_sim
-               or (now == self.last_sim and wall - self.last_wall >= self.wall_period))
+               or (held and wall - self.last_wall >= self.wall_period))
         if due:
             self.last_sim, self.last_wall = now, wall
         return due
