@@ -5,6 +5,7 @@ import math
 import pytest
 
 from formation_control.formation_controller import LEADER_STATE_TIMEOUT, FormationController
+from formation_control.kinematics import integrate_unicycle
 from formation_control.limit_cycle import Obstacle
 from formation_control.posture import LeaderState, desired_posture
 from formation_control.profiles import get_profile
@@ -25,13 +26,8 @@ def controller(trajectory=CIRCLE, gains=GAINS, profile=GENERIC):
 
 
 def exact_step(pose, v, w, dt=DT):
-    """Exact unicycle motion (eq. 3.2) over dt with constant (v, w)."""
-    x, y, th = pose
-    if abs(w) < 1e-12:
-        return x + v * dt * math.cos(th), y + v * dt * math.sin(th), th
-    th1 = th + w * dt
-    return (x + v / w * (math.sin(th1) - math.sin(th)),
-            y - v / w * (math.cos(th1) - math.cos(th)), th1)
+    """The robot's exact motion (eq. 3.2) over dt with constant (v, w)."""
+    return integrate_unicycle(*pose, v, w, dt)
 
 
 def leader_on_circle(t):

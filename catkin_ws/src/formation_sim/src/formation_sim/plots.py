@@ -229,6 +229,18 @@ def plot_paths(path, tl, trajectory, obstacles, robot_radius, region_margin, eve
     plt.close(fig)
 
 
+def _finish_time_plot(fig, ax, path, title, events):
+    """The common end of a plot against time: grid, legend outside, title, the events' band,
+    the file."""
+    ax.grid(alpha=0.3)
+    _legend(ax)
+    ax.set_title(title)
+    fig.tight_layout()
+    _mark_events(fig, ax, events)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def plot_roles(path, tl, events=()):
     """Role timeline: the role each robot acted on against time (-1: none, failed or standby)."""
     fig, ax = plt.subplots(figsize=(9, 0.6 * len(tl.robots) + 2.2))
@@ -239,13 +251,7 @@ def plot_roles(path, tl, events=()):
     ax.set_yticklabels(['none'] + ['leader'] + ['role %d' % k for k in range(1, tl.n_roles)])
     ax.set_ylim(tl.n_roles - 0.5, -1.5)       # inverted: the leader on top, none above it
     ax.set_xlabel('t [s]')
-    ax.grid(alpha=0.3)
-    _legend(ax)
-    ax.set_title('Roles')
-    fig.tight_layout()
-    _mark_events(fig, ax, events)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _finish_time_plot(fig, ax, path, 'Roles', events)
 
 
 def plot_min_distance(path, tl, min_dist, two_rr, events=()):
@@ -258,13 +264,7 @@ def plot_min_distance(path, tl, min_dist, two_rr, events=()):
                        if np.isfinite(min_dist).any() else 1.0) * 1.05)
     ax.set_xlabel('t [s]')
     ax.set_ylabel('[m]')
-    ax.grid(alpha=0.3)
-    _legend(ax)
-    ax.set_title('Minimum inter-robot distance')
-    fig.tight_layout()
-    _mark_events(fig, ax, events)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _finish_time_plot(fig, ax, path, 'Minimum inter-robot distance', events)
 
 
 def v_limits(v_values, profile=None):
