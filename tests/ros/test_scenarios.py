@@ -197,12 +197,6 @@ def test_standby_robot_steps_in(ros_env, tmp_path):
     assert rep['contacts'] == 0 and rep['min_inter_robot_distance_m'] >= 0.21
 
 
-@pytest.mark.xfail(reason='known failure found at the end of session 3, not fixed: in the seed-7 '
-                   'soak the master shuts the relaunched robot3 down at t = 381.9 s ("[/robot0/'
-                   'controller] new node registered with same name"): robot0, killed at 241 s, '
-                   'stayed registered at an XML-RPC port that robot3 reused, and relaunching '
-                   'robot0 shut that URI down; the team does not re-form after 381.7 s (issue 10)',
-                   strict=False)
 def test_seeded_soak_10_minutes(ros_env, tmp_path):
     """Random failures and recoveries every 20-60 s for 600 s of simulated time (seed 7):
     no contact, never closer than 2 Rr, no role conflict, re-formed after every event."""

@@ -16,6 +16,7 @@ import uuid
 import rosnode
 
 from formation_sim.msg import SimStats
+from formation_sim.runner import registered
 from harness import LAUNCH_DIR, Proc, Recorder, wait_until
 
 ROBOTS = ['robot%d' % i for i in range(6)]
@@ -77,9 +78,11 @@ def test_sigint_stops_the_whole_team_cleanly(ros, tmp_path):
             time.sleep(0.1)
             left = processes_with(marker)
         assert not left, left
-        # and each node left the master itself (a killed node stays registered)
-        still = TEAM_NODES & set(rosnode.get_node_names())
-        assert not still, still
+        # and each node left the master itself (a killed node stays registered), parameter
+        # subscriptions included: a name the master still holds makes the master shut down
+        # whatever node has its old address when a node of that name starts again
+        still = {n for n in TEAM_NODES if registered(n)}
+        assert not still, 'the master still holds %s' % sorted(still)
     finally:
         stats.close()
         for pid, _ in processes_with(marker):

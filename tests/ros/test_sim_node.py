@@ -212,3 +212,28 @@ def test_driver_status_is_ok_for_each_robot_while_held_and_running(ros):
                what='2 s of simulated time')
     assert len(status['robot0'].snapshot()) - held >= 15, '10 Hz of simulated time'
     assert {m.level for rec in status.values() for m in rec.snapshot()} == {DiagnosticStatus.OK}
+
+
+def test_lockstep_a_controller_whose_pose_links_late_still_gets_the_pose_it_owes(ros):
+    """Lockstep waits for a robot's answer from its first pose on as soon as its commands reach
+    the simulator; its pose subscription may link a moment later (a team starting on a busy
+    machine). The pose it missed must still reach it, else time is held for ever."""
+    ros.start(['rosrun', 'formation_sim', 'sim', '_robots:=1', '_sync:=true',
+               '_start_paused:=true', '_speedup:=0'], 'sim_sync')
+    clock = Recorder('/clock', Clock)
+    clock.wait_count(1, 30, 'the simulator to come up')
+    cmd = rospy.Publisher('/robot0/mobile_base/cmd_vel', Twist, queue_size=1)
+    wait_until(lambda: cmd.get_num_connections() > 0, 10, what='the command link')
+    rospy.ServiceProxy('/sim/resume', Empty)()
+    # the first pose goes out now, to nobody: time is held, waiting for robot0's answer
+    wait_until(lambda: clock.snapshot()[-1].clock.to_sec() > 0, 10, what='time to start')
+    time.sleep(0.5)
+    held = clock.snapshot()[-1].clock.to_sec()
+    assert held < 0.1, 'time ran on without an answer from robot0 (t = %.2f s)' % held
+    poses = Recorder('/robot0/pose', PoseStamped)      # the pose link, late
+    poses.wait_count(1, 10, 'the pose robot0 owes an answer to')
+    cmd.publish(twist(0.0, 0.0))                        # the answer: time moves on
+    wait_until(lambda: clock.snapshot()[-1].clock.to_sec() > held, 10, what='time to move on')
+    poses.close()
+    clock.close()
+    cmd.unregister()

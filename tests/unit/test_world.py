@@ -236,11 +236,13 @@ def test_acceleration_limit():
 
 
 def test_core_imports_without_rospy(tmp_path):
-    """The ROS-free core must not import rospy (style guide: cores never import rospy)."""
+    """The ROS-free core must not import rospy (style guide: cores never import rospy); the
+    generated messages and ros_node (how the nodes start rospy) are the ROS side."""
     code = ("import sys; sys.modules['rospy'] = None\n"
             "import importlib, pkgutil, formation_control\n"
             "for m in pkgutil.iter_modules(formation_control.__path__):\n"
-            "    if m.name not in ('msg', 'srv'): importlib.import_module('formation_control.' + m.name)\n"
+            "    if m.name not in ('msg', 'srv', 'ros_node'):\n"
+            "        importlib.import_module('formation_control.' + m.name)\n"
             "print('ok')\n")
     import os
     src = os.path.join(os.path.dirname(__file__), '..', '..', 'catkin_ws', 'src',

@@ -18,6 +18,7 @@ import rospy
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty
 
+from formation_control import ros_node
 from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
 from formation_sim.msg import SimStats
@@ -32,6 +33,16 @@ ROBOT_LAUNCH = os.path.join(REPO, 'launch', 'robot.launch')
 RECORDED = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/tf', '/sim/contacts',
             '/sim/stats', '/rosout']
 RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state']
+
+
+def registered(node):
+    """Whether the master still holds ``node``'s name (any registration, parameter
+    subscriptions included, which ``rosnode.get_node_names`` does not list)."""
+    try:
+        rosgraph.Master('/scenario_runner').lookupNode(node)
+        return True
+    except rosgraph.MasterError:
+        return False
 
 
 def check_launch_files():
@@ -161,7 +172,7 @@ class Runner:
         os.environ.update(self.env)
         self.wait(lambda: rosgraph.Master('/runner').is_online(), 20, 'the ROS master')
         rospy.set_param('/use_sim_time', True)
-        rospy.init_node('scenario_runner', disable_signals=True)
+        ros_node.init_node('scenario_runner', disable_signals=True)
         rospy.Subscriber('/team/heartbeat', Heartbeat, self.on_beat, queue_size=100)
         rospy.Subscriber('/sim/stats', SimStats, self.on_stats, queue_size=10)
         rospy.Subscriber('/team/roles', RoleTable, self.on_roles, queue_size=10)
@@ -229,7 +240,9 @@ class Runner:
         if e.kind in ('kill', 'kill_node'):
             node = '/%s/controller' % e.target if e.kind == 'kill' else e.target
             rosnode.kill_nodes([node])
-            self.wait(lambda: node not in rosnode.get_node_names(), 30, '%s to exit' % node)
+            # gone from the master's registry, not just from its topic lists: a name the master
+            # still holds makes the relaunch shut down whatever node now has its old address
+            self.wait(lambda: not registered(node), 30, '%s to exit and leave the master' % node)
             if e.kind == 'kill':
                 with self.lock:
                     self.beats.pop(e.target, None)

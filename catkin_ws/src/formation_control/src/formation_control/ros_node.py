@@ -1,0 +1,32 @@
+"""Starting a rospy node so that it leaves the ROS master completely when it stops: the one
+module of formation_control that talks to ROS (the nodes' shared start).
+
+rospy subscribes every node that logs to the parameter ``/rosout_disable_topics_generation``
+(``rospy/impl/rosout.py``, through ``get_param_cached``) and never unsubscribes it. The master
+therefore keeps a stopped node's name with its old XML-RPC address; when a node of that name
+starts again, the master sends "shutdown: new node registered with same name" to that address,
+which by then may belong to another node, and that other node exits (ros/ros_comm#2067, #2241).
+Here that is a relaunched robot shutting down a team-mate. A node started with ``init_node``
+unsubscribes the parameter as it shuts down, so nothing of it stays on the master.
+"""
+import rospy
+import rospy.core
+
+# The one parameter rospy itself subscribes (our nodes read their parameters uncached).
+ROSPY_CACHED_PARAMS = ('/rosout_disable_topics_generation',)
+
+
+def init_node(name, **kwargs):
+    """``rospy.init_node(name, **kwargs)``, and unsubscribe rospy's cached parameters on
+    shutdown (before rospy unregisters the topics and services, which removes the node)."""
+    rospy.init_node(name, **kwargs)
+    rospy.on_shutdown(_leave_master)
+
+
+def _leave_master():
+    master = rospy.get_master().target
+    for key in ROSPY_CACHED_PARAMS:
+        try:
+            master.unsubscribeParam(rospy.get_caller_id(), rospy.core.get_node_uri(), key)
+        except Exception as e:      # a master already gone has nothing left to forget
+            rospy.logdebug('unsubscribing %s at shutdown: %s', key, e)
