@@ -31,7 +31,7 @@ def main(argv):
             with open(os.path.join(d, 'report.json')) as f:
                 r = json.load(f)
         except OSError:
-            rows.append((name, 'ERROR (no report; see %s/logs)' % d, '', '', '', '', ''))
+            rows.append((name, 'ERROR (no report; see %s/logs)' % d, '', '', '', '', '', ''))
             failed.append(name)
             continue
         bad = [c['check'] for c in r['checks'] if not c['ok']]
@@ -40,10 +40,10 @@ def main(argv):
         md = r['min_inter_robot_distance_m']
         rows.append((name, 'pass' if not bad else 'FAIL: ' + '; '.join(bad),
                      '-' if md is None else '%.3f' % md, str(r['contacts']),
-                     fmt(r['detection_latency_s']), fmt(r['reformation_time_s']),
-                     '%.1fx' % r['real_time_factor']))
+                     fmt(r['detection_latency_s']), fmt(r.get('join_time_s', {})),
+                     fmt(r['reformation_time_s']), '%.1fx' % r['real_time_factor']))
         print('%-20s %s' % (name, rows[-1][1]), flush=True)
-    head = ('scenario', 'checks', 'min dist [m]', 'contacts', 'detection [s]',
+    head = ('scenario', 'checks', 'min dist [m]', 'contacts', 'detection [s]', 'joined [s]',
             're-formed after [s]', 'RTF')
     print('\n| ' + ' | '.join(head) + ' |\n|' + '---|' * len(head))
     for row in rows:

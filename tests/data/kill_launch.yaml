@@ -1,5 +1,5 @@
 # Runner events: robot3's controller is killed at t = 20 s and started again at t = 40 s.
-# (Static roles from the join order: the role manager arrives with its own issue.)
+# The role manager leaves role 3 vacant and gives it back to robot3 when it is up again.
 name: kill_launch
 robots: [robot0, robot1, robot2, robot3]
 profile: generic
@@ -11,5 +11,7 @@ events:
 expect:
   - {t: 30, roles: [robot0, robot1, robot2, ""]}
   - {t: 50, roles: [robot0, robot1, robot2, robot3]}
-  - {always: {max_contacts: 0}}
+  - {after: 20, detected_within: 0.3}
+  - {after: 40, joined_within: 1}
+  - {always: {min_distance: profile, max_contacts: 0}}
 duration: 60

@@ -20,5 +20,6 @@ expect:
   - {t: 11, roles: [robot0, robot1, robot2]}
   - {t: 14, roles: [robot0, robot2, ""]}
   - {after: 4, until: 12, max_slot_error: 0.05}
+  - {after: 12, detected_within: 0.3}
   - {always: {min_distance: 0.21, max_contacts: 0}}
 duration: 24

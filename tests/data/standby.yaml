@@ -12,6 +12,7 @@ events:
 expect:
   - {t: 29, roles: [robot0, robot1, robot2, robot3]}
   - {t: 31, roles: [robot0, robot2, robot3, robot4]}
+  - {after: 30, detected_within: 0.3}
   - {after: 30, reformed_within: 40}
   - {always: {min_distance: 0.25, max_contacts: 0}}
 duration: 90

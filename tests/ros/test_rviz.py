@@ -22,8 +22,10 @@ import re
 import subprocess
 import threading
 import time
+import warnings
 
 import numpy as np
+import pytest
 import rospy
 from nav_msgs.msg import Odometry
 from PIL import Image
@@ -66,6 +68,11 @@ ROSCONSOLE_LINE = re.compile(r'\x1b\[[0-9;]*m\[ ?(DEBUG|INFO|WARN|ERROR|FATAL)\]
 def rviz_lines(output):
     """rviz's own log lines in the launch output."""
     return [line for line in output.splitlines() if ROSCONSOLE_LINE.search(line)]
+
+
+class RvizStartRetry(UserWarning):
+    """rviz crashed while starting and the team was started again (start_team): shown and
+    counted in pytest's warnings summary, so a retried pass is never a silent one."""
 
 
 def free_display():
@@ -189,7 +196,8 @@ def start_team(ros, display, roles, clock):
     rviz (1.14, OGRE 1.12, Mesa's software renderer) crashed once in about 30 starts on this
     machine ("free(): invalid next size"), before it had made its OpenGL context, i.e. before it
     read a message of ours. Such a start-up crash is retried once (logged); any other death of
-    rviz, or a second start-up crash, fails the test."""
+    rviz, or a second start-up crash, fails the test. The retry is a warning in pytest's
+    output (``RvizStartRetry``, counted in its summary) as well as in the ROS log."""
     for attempt in (1, 2):
         roles.msg = clock.msg = None
         with extra_env(ros, DISPLAY=':%d' % display, LIBGL_ALWAYS_SOFTWARE='1'):
@@ -204,8 +212,9 @@ def start_team(ros, display, roles, clock):
         assert team.alive(), team.output()[-3000:]
         died = rviz_died(team)
         if died and attempt == 1 and 'OpenGl version:' not in team.output():
-            rospy.logwarn('test_rviz: rviz crashed while starting (%s); starting the team again',
-                          died)
+            text = 'test_rviz: rviz crashed while starting (%s); starting the team again' % died
+            rospy.logwarn(text)
+            warnings.warn(text, RvizStartRetry)
             team.stop()
             continue
         assert not died, 'rviz died: %s\n%s' % (died, team.output()[-3000:])
@@ -263,3 +272,49 @@ def check_team(ros, display, tmp_path, roles, clock, truth):
         'no rviz output in the launch log:\n' + out[-3000:]
     errors = [line for line in lines if 'ERROR' in line]
     assert not errors, 'rviz reported errors:\n' + '\n'.join(errors)
+
+
+class _FakeTeam:
+    def __init__(self, output):
+        self.text, self.stopped = output, False
+
+    def alive(self):
+        return True
+
+    def output(self):
+        return self.text
+
+    def stop(self):
+        self.stopped = True
+
+
+class _FakeRos:
+    env = {}
+
+    def __init__(self, teams):
+        self.teams, self.launched = list(teams), []
+
+    def launch(self, name, **args):
+        self.launched.append(name)
+        return self.teams[len(self.launched) - 1]
+
+
+class _Always:
+    """A ``Latest`` that always has its message (start_team clears ``msg`` before a start)."""
+
+    def __init__(self, msg):
+        self.msg, self.value = msg, msg
+
+    def get(self):
+        return self.value
+
+
+def test_a_start_up_crash_is_retried_with_a_warning_pytest_counts():
+    """start_team's retry, without rviz: the first team's rviz dies before its OpenGL context,
+    the second comes up; the retry is an RvizStartRetry warning (pytest's summary counts it)."""
+    crashed = _FakeTeam('[rviz-3] process has died [pid 1, exit code -6, cmd rviz]')
+    ros = _FakeRos([crashed, _FakeTeam('')])
+    roles, clock = _Always(RoleTable(slots=ROBOTS)), _Always(Clock(clock=rospy.Time(12.0)))
+    with pytest.warns(RvizStartRetry, match='rviz crashed while starting'):
+        team = start_team(ros, 99, roles, clock)
+    assert team is ros.teams[1] and crashed.stopped and ros.launched == ['team.launch'] * 2

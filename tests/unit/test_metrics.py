@@ -10,11 +10,13 @@ from formation_control.scenario import Event, Slot
 
 DT = 0.02
 SLOT = Slot(1.0, math.pi)          # one follower, 1 m straight behind
+DETECTED = 0.16                    # [s] after the kill, the role manager's table without robot1
 
 
-def make_run(t_end=40.0, kill_at=None, lag=None, drop=()):
+def make_run(t_end=40.0, kill_at=None, lag=None, drop=(), detected=True):
     """Leader robot0 drives along +x at 0.1 m/s; robot1 follows 1 m behind (plus ``lag(t)``
-    metres further back). robot1 is killed (stops and stops reporting) at ``kill_at``.
+    metres further back). robot1 is killed (stops and stops reporting) at ``kill_at``; the role
+    manager publishes a table without it DETECTED s later, unless not ``detected``.
     Reports (heartbeats and states) of robot1 in the ``drop`` windows are lost."""
     t = np.arange(0.0, t_end + 1e-9, DT)
     x0 = 0.1 * t
@@ -32,19 +34,28 @@ def make_run(t_end=40.0, kill_at=None, lag=None, drop=()):
                 alive &= t < kill_at
             for a, b in drop:
                 alive &= ~((t >= a) & (t < b))
-        ts = t[alive]
-        run.heartbeats += [(float(s), r, role, 1, 0) for s in ts]
-        n = len(ts)
-        run.states[r] = States(ts, np.full(n, role), np.ones(n), ['tracking'] * n, [''] * n,
-                               *(np.zeros(n) for _ in range(5)))
+        add_reports(run, r, t[alive], role, 1)
     run.roles = [(0.0, 1, ('robot0', 'robot1'), ())]
-    if kill_at is not None:
-        run.roles.append((kill_at + 0.16, 2, ('robot0', ''), ()))
+    if kill_at is not None and detected:
+        run.roles.append((kill_at + DETECTED, 2, ('robot0', ''), ()))
     return run
 
 
-def timeline(run, events=()):
-    return metrics.Timeline(run, ['robot0', 'robot1'], 2, metrics.down_intervals(events))
+def add_reports(run, robot, ts, role, epoch):
+    """Heartbeats and controller states of robot at the stamps ts."""
+    run.heartbeats += [(float(s), robot, role, epoch, 0) for s in ts]
+    n = len(ts)
+    new = States(np.asarray(ts, float), np.full(n, role), np.full(n, epoch), ['tracking'] * n,
+                 [''] * n, *(np.zeros(n) for _ in range(5)))
+    old = run.states.get(robot)
+    if old is not None:
+        new = States(*(np.concatenate([a, b]) if isinstance(a, np.ndarray) else a + b
+                       for a, b in zip(vars(old).values(), vars(new).values())))
+    run.states[robot] = new
+
+
+def timeline(run):
+    return metrics.Timeline(run, ['robot0', 'robot1'], 2)
 
 
 def test_slot_error_and_reformation_time():
@@ -55,6 +66,8 @@ def test_slot_error_and_reformation_time():
     assert np.nanmax(err[1, tl.t <= 0.01]) == pytest.approx(0.5, abs=1e-6)
     assert np.all(np.isnan(err[0]))                       # the leader has no slot error
     assert metrics.reformation_time(tl, err, 0.0) == pytest.approx(9.0, abs=DT + 1e-9)
+    # a looser tolerance: within 0.2 m at 6 s
+    assert metrics.reformation_time(tl, err, 0.0, tol=0.2) == pytest.approx(6.0, abs=DT + 1e-9)
     # a disturbance inside the hold window restarts the 5 s count
     run = make_run(lag=lambda t: np.where((t > 12) & (t < 13), 0.2, 0.0))
     tl = timeline(run)
@@ -66,32 +79,99 @@ def test_slot_error_and_reformation_time():
                                     0.0) is None
 
 
-def test_killed_robot_has_no_role_from_its_kill():
+def test_a_killed_robot_keeps_its_role_until_the_role_manager_drops_it():
     run = make_run(kill_at=20.0)
-    events = [Event(20.0, 'kill', 'robot1')]
-    tl = timeline(run, events)
-    assert tl.roles_at(19.9) == ['robot0', 'robot1']
-    assert tl.roles_at(20.0) == ['robot0', '']
-    err = metrics.slot_errors(tl, [SLOT])
-    assert np.nanmax(err[1]) < 1e-9                       # no error while it stood still
-    # without the kill event its stale reports would count it for STALE seconds
-    tl_blind = timeline(run)
-    assert tl_blind.roles_at(20.2) == ['robot0', 'robot1']
-    assert metrics.detection_latency(run, 'robot1', 20.0) == pytest.approx(0.16 + DT, abs=1e-6)
-
-
-def test_lost_reports_shorter_than_stale_keep_the_role():
-    run = make_run(drop=[(10.0, 10.3)])
     tl = timeline(run)
-    j = (tl.t > 10.0) & (tl.t < 10.3)
+    assert tl.roles_at(19.9) == ['robot0', 'robot1']
+    assert tl.roles_at(20.1) == ['robot0', 'robot1']      # dead, but not yet noticed
+    assert tl.roles_at(20.0 + DETECTED + 0.01) == ['robot0', '']
+    assert metrics.detection_latency(run, 'robot1', 20.0) == pytest.approx(DETECTED + DT,
+                                                                           abs=1e-6)
+    # a stamp the runner heard itself, later than the bag's last report, counts
+    assert metrics.detection_latency(run, 'robot1', 20.0, heard=[20.0]) == pytest.approx(
+        DETECTED, abs=1e-6)
+
+
+def test_a_failure_the_role_manager_never_notices_is_never_a_vacancy():
+    """Roles come from what was published, never from the scripted kill time: without a table
+    dropping robot1, it holds role 1 to the end and the team never re-forms."""
+    run = make_run(kill_at=20.0, detected=False)
+    tl = timeline(run)
+    assert tl.roles_at(39.0) == ['robot0', 'robot1']
+    assert metrics.detection_latency(run, 'robot1', 20.0) is None
+    err = metrics.slot_errors(tl, [SLOT])
+    assert np.nanmax(err[1, tl.t > 30.0]) > 1.0           # it stood still: far off its slot
+    assert metrics.reformation_time(tl, err, 20.0) is None
+
+
+def test_lost_reports_keep_the_role_of_a_listed_robot():
+    run = make_run(drop=[(10.0, 15.0)])                   # longer than STALE
+    tl = timeline(run)
+    j = (tl.t > 10.0) & (tl.t < 15.0)
     assert np.all(tl.role[1, j] == 1)
 
 
-def test_down_intervals_pair_kills_with_launches():
-    ev = [Event(10, 'kill', 'a'), Event(15, 'kill', 'b'), Event(20, 'launch', 'a'),
-          Event(30, 'kill', 'a'), Event(35, 'kill_node', '/team/role_manager')]
-    assert metrics.down_intervals(ev) == [('a', 10, 20), ('b', 15, math.inf),
-                                          ('a', 30, math.inf)]
+def test_a_role_change_the_bag_lost_is_put_at_the_tables_stamp():
+    tables = [(0.0, 1, ('a', 'b', 'c'), ()), (5.0, 2, ('a', 'c', ''), ())]
+    t = np.arange(0.0, 10.0, 0.05)
+    # c's reports from 4 s to 6 s were lost: it acted on role 2 (epoch 1), then on role 1
+    rep = np.array([(s, 2, 1) for s in t if s < 4.0] + [(s, 1, 2) for s in t if s >= 6.0])
+    roles = metrics.acted_roles(t, 'c', rep, tables)
+    assert np.all(roles[(t >= 5.0) & (t < 6.0)] == 1) and np.all(roles[(t > 4.0) & (t < 5.0)] == 2)
+    # nothing lost: the change is where its first report on the new table is
+    rep = np.array([(s, 2, 1) for s in t if s < 5.1] + [(s, 1, 2) for s in t if s >= 5.1])
+    roles = metrics.acted_roles(t, 'c', rep, tables)
+    assert roles[np.searchsorted(t, 5.05)] == 2 and roles[np.searchsorted(t, 5.1)] == 1
+
+
+def test_a_dropped_robot_still_acting_on_a_role_is_shown_on_it():
+    """A robot no longer in the table has no role, unless it reports acting on one after the
+    table (a conflict to be seen, not hidden)."""
+    tables = [(0.0, 1, ('a', 'b'), ()), (5.0, 2, ('a', ''), ())]
+    t = np.arange(0.0, 10.0, 0.05)
+    dead = np.array([(s, 1, 1) for s in t if s < 4.9])
+    assert np.all(metrics.acted_roles(t, 'b', dead, tables)[t >= 5.0] == -1)
+    stubborn = np.array([(s, 1, 1) for s in t])
+    assert np.all(metrics.acted_roles(t, 'b', stubborn, tables)[t >= 5.1] == 1)
+
+
+def test_before_any_table_a_silent_robot_has_no_role_after_stale():
+    t = np.arange(0.0, 10.0, 0.05)
+    rep = np.array([(s, 1, 0) for s in t if s < 2.0])
+    roles = metrics.acted_roles(t, 'b', rep, [])
+    assert roles[np.searchsorted(t, 4.9)] == 1 and roles[np.searchsorted(t, 5.1)] == -1
+
+
+def test_join_time_of_a_launched_robot():
+    run = make_run(kill_at=10.0)
+    t = np.round(np.arange(30.0, 40.0, DT), 6)
+    add_reports(run, 'robot1', t[t < 30.5], -1, 2)         # up, waiting for the role manager
+    add_reports(run, 'robot1', t[t >= 30.5], 1, 3)         # acting on the table of 30.48
+    run.roles.append((30.48, 3, ('robot0', 'robot1'), ()))
+    assert metrics.join_time(run, 'robot1', 30.0) == pytest.approx(0.5, abs=1e-6)
+    assert timeline(run).roles_at(35.0) == ['robot0', 'robot1']
+    run.roles.pop()                                        # the role manager never took it
+    assert metrics.join_time(run, 'robot1', 30.0) is None
+    # standby counts, on its table's epoch
+    run.roles.append((30.48, 3, ('robot0', ''), ('robot1',)))
+    run.heartbeats.append((30.49, 'robot1', -1, 3, 0))
+    assert metrics.join_time(run, 'robot1', 30.0) == pytest.approx(0.49, abs=1e-6)
+
+
+def test_a_gap_in_the_ground_truth_is_not_measured():
+    run = make_run()
+    g = run.ground_truth['robot1']
+    keep = (g.t < 10.0) | (g.t > 13.0)                    # the bag lost 3 s of robot1
+    run.ground_truth['robot1'] = Track(*(a[keep] for a in (g.t, g.x, g.y, g.theta, g.v, g.w)))
+    tl = timeline(run)
+    gap = (tl.t > 9.99) & (tl.t < 13.01)                 # between the samples 9.98 and 13.02
+    assert not tl.known[1, gap].any() and tl.known[1, ~gap].all() and tl.known[0].all()
+    err = metrics.slot_errors(tl, [SLOT])
+    assert np.all(np.isnan(err[1, gap])) and np.all(np.isfinite(err[1, ~gap]))
+    assert tl.recorded(tl.window(5.0, 15.0)) == pytest.approx(0.7, abs=0.01)
+    assert np.all(np.isnan(metrics.min_distances(tl)[gap]))
+    # not measured neither breaks nor makes a re-formation: 5 s of good instants around it
+    assert metrics.reformation_time(tl, err, 8.0) == pytest.approx(0.0, abs=DT + 1e-9)
 
 
 def test_timeline_only_where_every_ground_truth_was_recorded():
@@ -116,3 +196,42 @@ def test_slot_error_follows_the_leader_heading():
     err = metrics.slot_errors(timeline(run), [Slot(1.0, math.radians(135))])
     assert np.nanmin(err[1]) == pytest.approx(0.3, abs=1e-12)
     assert np.nanmax(err[1]) == pytest.approx(0.3, abs=1e-12)
+
+
+def checks_of(run, expect, events):
+    tl = timeline(run)
+    err = metrics.slot_errors(tl, [SLOT])
+    return metrics.evaluate(expect, tl, err, err, 1.0, np.full(len(tl.t), np.inf), 0, run=run,
+                            events=events)
+
+
+def test_detected_within_and_joined_within_checks():
+    kill = [Event(20.0, 'kill', 'robot1')]
+    ok, text = checks_of(make_run(kill_at=20.0), [{'after': 20.0, 'detected_within': 0.3}],
+                         kill)[0]
+    assert ok and text == 'failure of robot1 at t=20 detected 0.180 s after its last heartbeat ' \
+                          '(limit 0.3 s)'
+    ok, text = checks_of(make_run(kill_at=20.0), [{'after': 20.0, 'detected_within': 0.1}],
+                         kill)[0]
+    assert not ok
+    ok, text = checks_of(make_run(kill_at=20.0, detected=False),
+                         [{'after': 20.0, 'detected_within': 0.3}], kill)[0]
+    assert not ok and 'detected never' in text
+    run = make_run(kill_at=10.0)
+    add_reports(run, 'robot1', np.arange(30.0, 40.0, DT), 1, 3)
+    run.roles.append((30.0, 3, ('robot0', 'robot1'), ()))
+    events = kill + [Event(30.0, 'launch', 'robot1')]
+    (ok, text), = checks_of(run, [{'after': 30.0, 'joined_within': 1}], events)
+    assert ok and text == 'robot1 launched at t=30 holds a role or standby 0.000 s later ' \
+                          '(limit 1 s)'
+    run.roles.pop()
+    (ok, text), = checks_of(run, [{'after': 30.0, 'joined_within': 1}], events)
+    assert not ok and 'never' in text
+
+
+def test_reformed_within_tolerance():
+    run = make_run(lag=lambda t: np.full_like(t, 0.1))    # 10 cm behind all along
+    (ok, text), = checks_of(run, [{'after': 0.0, 'reformed_within': 1}], [])
+    assert not ok and text.startswith('re-formed (within 0.05 m) never')
+    (ok, text), = checks_of(run, [{'after': 0.0, 'reformed_within': 1, 'tolerance': 0.15}], [])
+    assert ok and text.startswith('re-formed (within 0.15 m) 0.00 s')

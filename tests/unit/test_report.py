@@ -39,23 +39,27 @@ def sim_min_distance():
 
 @pytest.fixture(scope='module')
 def report(run, scn, sim_min_distance):
-    return report_mod.make_report(run, scn, WALL, sim_min_distance)
+    return report_mod.make_report(run, scn, WALL, report_mod.Live(sim_min_distance, 0))
 
 
 def test_every_check_passes(report):
     assert report['passed'], report['checks']
-    assert [c['ok'] for c in report['checks']] == [True] * 6
+    assert [c['ok'] for c in report['checks']] == [True] * 7
     assert report['checks'][-1]['check'] == 'role conflicts 0'
     assert report['role_conflicts'] == []
+    detected = [c['check'] for c in report['checks'] if 'detected' in c['check']]
+    assert len(detected) == 1 and detected[0].startswith('failure of robot1 at t=12 detected 0.')
 
 
-def test_roles_over_time(report):
-    roles = [c['roles'] for c in report['role_changes']]
-    assert roles == [['robot0', 'robot1', 'robot2'],
-                     ['robot0', '', 'robot2'],          # robot1 killed, not yet replaced
-                     ['robot0', 'robot2', '']]          # robot2 moved up 2 -> 1
-    t = [c['t'] for c in report['role_changes']]
-    assert t[0] < 0.1 and 12.0 <= t[1] < 12.1 and 12.0 < t[2] < 13.0
+def test_roles_over_time(report, run):
+    """From the published role tables and reports: robot1 (killed at 12 s) holds role 1 until
+    the table without it (12.16 s); robot2 acts on role 1 from its next tick; role 2 is vacant."""
+    changes = report['role_changes']
+    assert changes[0]['roles'] == ['robot0', 'robot1', 'robot2'] and changes[0]['t'] < 0.1
+    assert changes[-1]['roles'] == ['robot0', 'robot2', '']
+    table = [s for s, _, slots, _ in run.roles if 'robot1' not in slots][0]
+    assert table == pytest.approx(12.16)
+    assert all(table <= c['t'] < table + 0.1 for c in changes[1:])   # (one tick between)
 
 
 def test_detection_and_reformation(report):
@@ -77,14 +81,33 @@ def test_figures(report, scn, sim_min_distance):
     json.dumps(report, allow_nan=False)                          # JSON: NaN written as null
 
 
-def test_simulator_minimum_takes_precedence(run, scn):
-    smaller = report_mod.make_report(run, scn, WALL, sim_min_distance=0.2)
+def test_simulator_minimum_takes_precedence(run, scn, sim_min_distance):
+    smaller = report_mod.make_report(run, scn, WALL, report_mod.Live(min_robot_distance=0.2))
     assert smaller['min_inter_robot_distance_m'] == 0.2
     assert not smaller['passed']
     assert 'min inter-robot distance 0.2000 m (limit 0.21 m)' in [
         c['check'] for c in smaller['checks'] if not c['ok']]
-    without = report_mod.make_report(run, scn, WALL)             # no SimStats: the recording's
-    assert without['passed'] and 0.3 < without['min_inter_robot_distance_m'] < 0.7
+    without = report_mod.make_report(run, scn, WALL)      # no runner's: the bag's last SimStats
+    assert without['passed']
+    assert without['min_inter_robot_distance_m'] == pytest.approx(sim_min_distance, abs=1e-9)
+
+
+def test_contacts_are_the_simulators_counts(run, scn):
+    """SimStats counts every contact, also those whose /sim/contacts message the bag lost."""
+    touched = report_mod.make_report(run, scn, WALL, report_mod.Live(contacts=2))
+    assert touched['contacts'] == 2 and touched['contact_list'] == []
+    assert [c['check'] for c in touched['checks'] if not c['ok']] == ['contacts 2 (limit 0)']
+
+
+def test_the_profiles_distance_bound_is_checked_when_the_file_gives_none(run, scn):
+    rep = report_mod.make_report(run, dataclasses.replace(scn, expect=[]), WALL)
+    assert [c['check'] for c in rep['checks']] == [
+        'min inter-robot distance %.4f m (limit 0.23 m)' % rep['min_inter_robot_distance_m'],
+        'role conflicts 0']
+    too_close = report_mod.make_report(run, dataclasses.replace(scn, expect=[]), WALL,
+                                       report_mod.Live(min_robot_distance=0.225))
+    assert [c['check'] for c in too_close['checks'] if not c['ok']] == [
+        'min inter-robot distance 0.2250 m (limit 0.23 m)']
 
 
 @pytest.mark.parametrize('expect, failing', [
@@ -94,17 +117,22 @@ def test_simulator_minimum_takes_precedence(run, scn):
      'max slot error in [4, 12]: '),
     ({'after': 12, 'reformed_within': 1},
      're-formed '),
+    ({'after': 12, 'reformed_within': 10, 'tolerance': 0.0001},
+     're-formed (within 0.0001 m) never'),
+    ({'after': 12, 'detected_within': 0.01},
+     'failure of robot1 at t=12 detected 0.'),
 ])
 def test_a_changed_expectation_fails(run, scn, sim_min_distance, expect, failing):
     changed = dataclasses.replace(scn, expect=[expect])
-    report = report_mod.make_report(run, changed, WALL, sim_min_distance)
+    report = report_mod.make_report(run, changed, WALL, report_mod.Live(sim_min_distance))
     assert not report['passed']
     bad = [c['check'] for c in report['checks'] if not c['ok']]
     assert len(bad) == 1 and bad[0].startswith(failing), bad
 
 
 def test_analyse_writes_report_json_and_plots(scn, sim_min_distance, tmp_path):
-    report, pngs = report_mod.analyse(scn, BAG, str(tmp_path), WALL, sim_min_distance)
+    report, pngs = report_mod.analyse(scn, BAG, str(tmp_path), WALL,
+                                      report_mod.Live(sim_min_distance))
     with open(tmp_path / 'report.json') as f:
         assert json.load(f) == report
     assert sorted(os.path.basename(p) for p in pngs) == [

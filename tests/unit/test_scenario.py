@@ -47,6 +47,15 @@ def test_default_initial_poses_are_on_the_slots():
     ({'mode': 'chaos'}, ['mode']),
     ({'sim': {'warp': 9}}, ['sim.warp', 'unknown key']),
     ({'expect': [{'t': 3, 'roles': ['robot9']}]}, ['expect[0].roles', 'robot9']),
+    ({'expect': [{'detected_within': 0.3}]}, ['expect[0]', 'detected_within needs after']),
+    ({'expect': [{'after': 5, 'detected_within': 0.3}]}, ['expect[0]', 'no kill event at t = 5']),
+    ({'events': [{'t': 5, 'kill': 'robot1'}], 'expect': [{'after': 5, 'joined_within': 1}]},
+     ['expect[0]', 'no launch event at t = 5']),
+    ({'expect': [{'after': 5, 'tolerance': 0.1}]}, ['expect[0].tolerance', 'reformed_within']),
+    ({'expect': [{'after': 5, 'reformed_within': 9, 'tolerance': 0}]},
+     ['expect[0].tolerance', '> 0']),
+    ({'expect': [{'always': {'min_distance': 'generic'}}]},
+     ['expect[0].always.min_distance', 'min_distance: profile', '0.23 m']),
 ])
 def test_bad_scenarios_name_the_key_and_the_fix(tmp_path, change, words):
     data = dict(GOOD, **change)
@@ -60,6 +69,19 @@ def test_bad_scenarios_name_the_key_and_the_fix(tmp_path, change, words):
     assert str(p) in msg and 'Fix:' in msg
     for w in words:
         assert w in msg
+
+
+def test_failure_checks_and_the_profiles_distance_bound():
+    s = sc.parse(dict(GOOD, events=[{'t': 5, 'kill': 'robot1'}, {'t': 9, 'launch': 'robot1'}],
+                      expect=[{'after': 5, 'detected_within': 0.3},
+                              {'after': 9, 'joined_within': 1},
+                              {'after': 3, 'robot': 'robot0', 'detected_within': 0.3},
+                              {'after': 5, 'reformed_within': 9, 'tolerance': 0.1},
+                              {'always': {'min_distance': 'profile'}}]))
+    assert s.expect[-1] == {'always': {'min_distance': pytest.approx(0.23)}}    # 2 Rr + 2 cm
+    e = sc.parse(dict(GOOD, profile='epuck2', formation={'slots': [{'l': 0.15, 'phi_deg': 180}]},
+                      expect=[{'always': {'min_distance': 'profile'}}]))
+    assert e.expect[0]['always']['min_distance'] == pytest.approx(0.08)         # 2 Rr + 1 cm
 
 
 def test_unknown_scenario_name_lists_the_packaged_ones():

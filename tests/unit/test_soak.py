@@ -42,7 +42,7 @@ def test_max_failed_is_respected_and_checked():
         soak_events(ROBOTS, 600, seed=1, max_failed=4)
 
 
-def test_soak_scenario_loads_and_expects_reformation_after_every_event():
+def test_soak_scenario_checks_every_event_on_its_own():
     with open(scenario.resolve('s4_nominal')) as f:
         base = yaml.safe_load(f)
     data = soak_scenario(base, 600, seed=2)
@@ -50,6 +50,14 @@ def test_soak_scenario_loads_and_expects_reformation_after_every_event():
     assert scn.duration == 600 and scn.seed == 2 and len(scn.events) >= 6
     reform = [x for x in scn.expect if 'reformed_within' in x]
     assert [x['after'] for x in reform] == [e.t for e in scn.events]
+    assert {x['reformed_within'] for x in reform} == {60.0}
+    detect = [x['after'] for x in scn.expect if 'detected_within' in x]
+    join = [x['after'] for x in scn.expect if 'joined_within' in x]
+    assert detect == [e.t for e in scn.events if e.kind == 'kill']
+    assert join == [e.t for e in scn.events if e.kind == 'launch']
+    assert {x['detected_within'] for x in scn.expect if 'detected_within' in x} == {0.3}
+    assert {x['joined_within'] for x in scn.expect if 'joined_within' in x} == {1.0}
     always = [x['always'] for x in scn.expect if 'always' in x]
-    assert always == [{'min_distance': pytest.approx(0.21), 'max_contacts': 0}]
+    assert always == [{'min_distance': pytest.approx(0.23), 'max_contacts': 0}]   # 2 Rr + 2 cm
+    assert data['expect'][-1] == {'always': {'min_distance': 'profile', 'max_contacts': 0}}
     assert scn.controller == base['controller']

@@ -4,6 +4,9 @@
 # gains: the defaults of a scenario's `controller:` keys of the same names (a scenario overrides
 # them): eps, b of the tracking controller (eq. 3.12; b [1/m^2]), k the limit-cycle orientation
 # gain [1/s] (eq. 3.16), v_avoid the nominal speed on a limit cycle [m/s].
+# min_distance_margin [m]: the profile's distance bound is 2 Rr + this margin, the closest two
+# robots' centres may come in a run (scenario `always: {min_distance: profile}`, and the runner's
+# check of a team that gives no bound of its own). The contact guard keeps 2 Rr + 2 cm.
 epuck2:
   # e-puck.org mechanics page, the e-puck2 firmware (motors.h) and GCtronic's ROS driver.
   radius: 0.035               # body radius [m] (GCtronic driver ROBOT_RADIUS)
@@ -13,6 +16,7 @@ epuck2:
   wheel_limit_steps: 1000     # nominal wheel speed limit [steps/s] (1 rev/s)
   wheel_clamp_steps: 1100     # the firmware's clamp MOTOR_SPEED_LIMIT [steps/s]
   accel_limit: null           # wheel acceleration limit [m/s^2]; null = none
+  min_distance_margin: 0.01   # 2 Rr + 1 cm = 0.08 m (the square's 0.15 m slots leave little)
   gains:                      # the thesis's experiments (e-puck2): eps 0.9, b 10, k 2.2
     eps: 0.9
     b: 10.0
@@ -28,6 +32,7 @@ generic:
   axle: 0.16
   wheel_limit: 0.30           # wheel speed limit [m/s]
   accel_limit: null
+  min_distance_margin: 0.02   # 2 Rr + 2 cm = 0.23 m, what the contact guard keeps
   gains:                      # the thesis's simulations: eps 0.9, b 2, k 1.8
     eps: 0.9
     b: 2.0

@@ -18,8 +18,8 @@ expect:
   - {t: 270, roles: [robot1, robot2, robot3, robot0]}
   - {t: 450, roles: [robot2, robot3, robot0, robot1]}
   - {t: 630, roles: [robot3, robot0, robot1, robot2]}
-  - {after: 180, reformed_within: 90}
-  - {after: 360, reformed_within: 90}
-  - {after: 540, reformed_within: 90}
-  - {always: {min_distance: 0.07, max_contacts: 0}}    # never closer than 2 Rr
+  - {after: 180, reformed_within: 50}
+  - {after: 360, reformed_within: 50}
+  - {after: 540, reformed_within: 50}
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 1 cm = 0.08 m
 duration: 720

@@ -24,5 +24,8 @@ expect:
   - {after: 259, reformed_within: 60}
   - {after: 300, reformed_within: 60}
   - {after: 440, until: 460, robot: robot3, max_tracking_error: 0.02}   # (slow at this scale)
-  - {always: {min_distance: 0.07, max_contacts: 0}}
+  - {after: 259, detected_within: 0.3}      # robot2's failure noticed (the role table)
+  - {after: 300, detected_within: 0.3}      # robot1's failure noticed (the role table)
+  - {after: 340, detected_within: 0.3}      # robot0's failure noticed (the role table)
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 1 cm = 0.08 m
 duration: 460

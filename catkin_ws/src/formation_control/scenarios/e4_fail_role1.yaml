@@ -16,7 +16,8 @@ events:
 expect:
   - {t: 258, roles: [robot0, robot1, robot2, robot3]}
   - {t: 260, roles: [robot0, robot2, robot3, ""]}
-  - {after: 60, until: 259, max_slot_error: 0.01}
+  - {after: 60, until: 259, max_slot_error: 0.001}
   - {after: 259, reformed_within: 60}
-  - {always: {min_distance: 0.07, max_contacts: 0}}
+  - {after: 259, detected_within: 0.3}      # robot1's failure noticed (the role table)
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 1 cm = 0.08 m
 duration: 300

@@ -10,7 +10,7 @@ obstacles: [{x: 5, y: 5, r: 0.14}, {x: 10, y: 10, r: 0.14}]
 initial_poses: {robot0: {x: 0.5, y: 1.0, theta_deg: 45}}
 controller: {eps: 0.9, b: 2, k: 1.8}
 expect:
-  - {always: {min_obstacle_clearance: 0.0, max_contacts: 0}}
+  - {always: {min_obstacle_clearance: 0.09, max_contacts: 0}}   # d - Ro - Rr (runs: 0.10 m)
   - {after: 55, until: 60, robot: robot0, max_tracking_error: 0.01}    # between the obstacles
   - {after: 95, until: 110, robot: robot0, max_tracking_error: 0.01}   # after the second
 duration: 110

@@ -9,7 +9,7 @@ obstacles: [{x: 11, y: 7, r: 0.14}, {x: 3, y: 7, r: 0.14}, {x: 7, y: 3, r: 0.14}
 initial_poses: {robot0: {x: 11.2, y: 6.5, theta_deg: 90}}   # (chosen) (11, 7) is on the path at t = 0
 controller: {eps: 0.9, b: 2, k: 1.8}
 expect:
-  - {always: {min_obstacle_clearance: 0.0, max_contacts: 0}}
+  - {always: {min_obstacle_clearance: 0.09, max_contacts: 0}}   # d - Ro - Rr (runs: 0.10 m)
   - {after: 40, until: 70, robot: robot0, max_tracking_error: 0.01}     # after (11, 7)
   - {after: 108, until: 114, robot: robot0, max_tracking_error: 0.01}   # after (3, 7)
   - {after: 148, until: 154, robot: robot0, max_tracking_error: 0.01}   # after (7, 3)

@@ -13,5 +13,5 @@ expect:
   - {t: 150, roles: [robot2, robot0, robot1]}
   - {after: 95, until: 120, max_slot_error: 0.02}    # re-formed after the first switch
   - {after: 155, until: 180, max_slot_error: 0.02}   # and after the second
-  - {always: {min_distance: 0.21, max_contacts: 0}}  # never closer than 2 Rr
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 2 cm = 0.23 m
 duration: 180

@@ -13,5 +13,5 @@ expect:
   - {t: 60, roles: [robot1, robot2, robot3, robot0]}
   - {t: 100, roles: [robot2, robot3, robot0, robot1]}
   - {t: 140, roles: [robot3, robot0, robot1, robot2]}
-  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 2 cm = 0.23 m
 duration: 160

@@ -24,5 +24,8 @@ expect:
   - {after: 259, reformed_within: 15}
   - {after: 300, reformed_within: 15}
   - {after: 360, until: 380, robot: robot3, max_tracking_error: 0.05}
-  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
+  - {after: 259, detected_within: 0.3}      # robot2's failure noticed (the role table)
+  - {after: 300, detected_within: 0.3}      # robot1's failure noticed (the role table)
+  - {after: 340, detected_within: 0.3}      # robot0's failure noticed (the role table)
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 2 cm = 0.23 m
 duration: 380

@@ -19,8 +19,13 @@ expect:
   - {t: 258, roles: [robot0, robot1, robot2, robot3]}
   - {t: 260, roles: [robot1, robot2, robot3, ""]}
   - {t: 401, roles: [robot1, robot2, robot3, robot0]}
-  - {after: 60, until: 259, max_slot_error: 0.02}
+  - {after: 60, until: 259, max_slot_error: 0.001}
   - {after: 259, reformed_within: 15}
-  - {after: 330, until: 399, max_slot_error: 0.05}
-  - {always: {min_distance: 0.21, max_contacts: 0}}   # never closer than 2 Rr
+  - {after: 330, until: 399, max_slot_error: 0.001}
+  - {after: 259, detected_within: 0.3}      # robot0's failure noticed (the role table)
+  # the new leader (robot1) drives onto the reference
+  - {after: 275, until: 480, robot: robot1, max_tracking_error: 0.001}
+  - {after: 400, joined_within: 1}           # robot0 back: on role 3
+  - {after: 400, reformed_within: 70}        # ... and re-formed
+  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 2 cm = 0.23 m
 duration: 480

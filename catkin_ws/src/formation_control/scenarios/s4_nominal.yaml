@@ -13,7 +13,8 @@ localization: ideal
 # longitudinal one (k1 = 2 eps sqrt(wd^2 + b vd^2)) bring them onto their new slots sooner.
 controller: {eps: 0.5, b: 60, v_avoid: 0.3}
 expect:
-  - {after: 60, until: 240, max_slot_error: 0.02}
-  - {after: 60, until: 240, robot: robot0, max_tracking_error: 0.01}
-  - {always: {min_distance: 0.5, max_contacts: 0}}
+  # (measured: slot error at most 0.24 um, the leader's 0.97 um)
+  - {after: 60, until: 240, max_slot_error: 0.000005}
+  - {after: 60, until: 240, robot: robot0, max_tracking_error: 0.000005}
+  - {always: {min_distance: 0.9, max_contacts: 0}}     # the rhombus's 1 m sides
 duration: 240

@@ -8,6 +8,11 @@ wheels by the same factor, which keeps the path curvature w / v.
 ``gains``: the controllers' defaults for the robot type, under the names of a scenario's
 ``controller:`` keys: eps, b (tracking, eq. 3.12), k (limit-cycle orientation gain, eq. 3.16),
 v_avoid (nominal speed on a limit cycle [m/s]). A scenario's ``controller:`` overrides them.
+
+``min_distance_margin``: the profile's one distance bound, ``min_distance`` = 2 Rr + this margin
+[m], the closest two robots' centres may come in any run (a scenario's
+``always: {min_distance: profile}``, and the runner's check of every team that gives no bound of
+its own). Without the key: the contact guard's own gap (``safety.STOP_GAP``).
 """
 import math
 from dataclasses import dataclass, field
@@ -17,6 +22,7 @@ import yaml
 
 from formation_control import kinematics
 from formation_control.paths import PROFILES_FILE
+from formation_control.safety import STOP_GAP
 
 GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid')
 
@@ -33,6 +39,12 @@ class RobotProfile:
     accel_limit: Optional[float] = None
     steps_per_rev: Optional[int] = None   # stepper robots: motor steps per wheel turn
     gains: Dict[str, float] = field(default_factory=dict, hash=False)  # GAIN_KEYS -> default
+    min_distance_margin: float = STOP_GAP   # [m] beyond 2 Rr (min_distance)
+
+    @property
+    def min_distance(self):
+        """The closest two robots' centres may come [m]: 2 Rr + min_distance_margin."""
+        return round(2.0 * self.radius + self.min_distance_margin, 6)
 
     @property
     def max_v(self):
@@ -68,7 +80,8 @@ class RobotProfile:
 
 
 _ALLOWED = {'radius', 'wheel_diameter', 'axle', 'wheel_limit', 'steps_per_rev',
-            'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit', 'gains'}
+            'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit', 'gains',
+            'min_distance_margin'}
 
 
 def _gains(name, g, source):
@@ -100,6 +113,11 @@ def _from_dict(name, d, source):
         raise ValueError('%s: profile %r: missing key gains (the controllers\' defaults: %s)'
                          % (source, name, ', '.join(GAIN_KEYS)))
     gains = _gains(name, d['gains'], source)
+    margin = d.get('min_distance_margin', STOP_GAP)
+    if isinstance(margin, bool) or not isinstance(margin, (int, float)) \
+            or not math.isfinite(margin) or margin < 0.0:
+        raise ValueError('%s: profile %r: min_distance_margin: expected a finite number >= 0 '
+                         '[m], got %r' % (source, name, margin))
     try:
         wheel_radius = 0.5 * float(d['wheel_diameter'])
         steps = d.get('steps_per_rev')
@@ -113,7 +131,8 @@ def _from_dict(name, d, source):
         return RobotProfile(name=name, radius=float(d['radius']), wheel_radius=wheel_radius,
                             axle=float(d['axle']), wheel_limit=limit, wheel_clamp=clamp,
                             accel_limit=d.get('accel_limit'),
-                            steps_per_rev=int(steps) if steps else None, gains=gains)
+                            steps_per_rev=int(steps) if steps else None, gains=gains,
+                            min_distance_margin=float(margin))
     except KeyError as e:
         raise ValueError('%s: profile %r: missing key %s' % (source, name, e)) from None
 

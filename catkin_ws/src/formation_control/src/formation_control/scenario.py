@@ -4,7 +4,8 @@ and validated.
 A scenario is YAML; every key is checked, and an error names the file, the key and the fix.
 Lengths m, times s of simulated time, angles deg where the key ends in ``_deg``.
 Keys beyond the interface's own (documented in README "Scenario files"): ``description``,
-``controller`` (gains), ``sim`` (simulator options), ``role_manager``, ``seed``.
+``controller`` (gains), ``sim`` (simulator options), ``role_manager``, ``seed``; in ``expect``,
+``joined_within`` and ``always: {min_distance: profile}`` (docs/INTERFACE.md).
 """
 import math
 import os
@@ -29,7 +30,8 @@ SIM_KEYS = {'speedup', 'clock_period', 'physics_rate', 'pose_rate', 'ground_trut
 ROLE_MANAGER_KEYS = {'failure_timeout'}
 EVENT_KINDS = {'kill', 'launch', 'kill_node', 'freeze', 'drop_localization'}
 EXPECT_KEYS = {'t', 'roles', 'after', 'until', 'max_slot_error', 'max_tracking_error',
-               'robot', 'always', 'reformed_within'}
+               'robot', 'always', 'reformed_within', 'tolerance', 'detected_within',
+               'joined_within'}
 ALWAYS_KEYS = {'min_distance', 'min_obstacle_clearance', 'max_contacts'}
 SLOT_MARGIN = 0.05   # [m] slots must be at least 2 Rr + this apart
 
@@ -187,10 +189,16 @@ def _parse_events(source, events, robots):
     return sorted(out, key=lambda ev: ev.t)
 
 
-def _parse_expect(source, expect, robots):
+def _parse_expect(source, expect, robots, events, profile):
+    """The ``expect`` entries, checked; ``always: {min_distance: profile}`` becomes the profile's
+    bound (``profiles.RobotProfile.min_distance``)."""
+    if expect is not None and not isinstance(expect, list):
+        fail(source, 'expect', 'expected a list of checks', 'e.g. [{t: 260, roles: [robot1]}]')
+    out = []
     for k, x in enumerate(expect or []):
         key = 'expect[%d]' % k
         check_keys(source, key, x, EXPECT_KEYS)
+        x = dict(x)
         if 'roles' in x:
             if 't' not in x:
                 fail(source, key, 'roles needs t', 'e.g. {t: 260, roles: [robot1, ""]}')
@@ -200,16 +208,48 @@ def _parse_expect(source, expect, robots):
                           'use one of %s or "" for a vacancy' % robots)
         if 'always' in x:
             check_keys(source, key + '.always', x['always'], ALWAYS_KEYS)
+            a = dict(x['always'])
+            if a.get('min_distance') == 'profile':
+                a['min_distance'] = profile.min_distance
+            elif 'min_distance' in a:
+                d = a['min_distance']
+                if isinstance(d, bool) or not isinstance(d, (int, float)) \
+                        or not math.isfinite(d):
+                    fail(source, key + '.always.min_distance', 'expected metres or profile, '
+                          'got %r' % (d,), 'write min_distance: profile (2 Rr + the profile\'s '
+                          'margin, %g m for %s) or a number' % (profile.min_distance,
+                                                                profile.name))
+                a['min_distance'] = float(d)
+            x['always'] = a
+        for name in ('t', 'after', 'until'):
+            if name in x:
+                number(source, '%s.%s' % (key, name), x[name])
         if 'robot' in x and x['robot'] not in robots:
             fail(source, key + '.robot', 'unknown robot %r' % x['robot'], 'use one of %s' % robots)
-        if 'reformed_within' in x and 'after' not in x:
-            fail(source, key, 'reformed_within needs after (the event time)',
-                  'e.g. {after: 259, reformed_within: 15}')
-        if not ({'roles', 'always', 'max_slot_error', 'max_tracking_error',
-                 'reformed_within'} & set(x)):
+        for name, example in (('reformed_within', '{after: 259, reformed_within: 15}'),
+                              ('detected_within', '{after: 259, detected_within: 0.3}'),
+                              ('joined_within', '{after: 400, joined_within: 1}')):
+            if name in x:
+                if 'after' not in x:
+                    fail(source, key, '%s needs after (the event time)' % name, 'e.g. ' + example)
+                number(source, '%s.%s' % (key, name), x[name])
+        for name, kind in (('detected_within', 'kill'), ('joined_within', 'launch')):
+            if name in x and 'robot' not in x and not any(
+                    e.kind == kind and abs(e.t - float(x['after'])) < 1e-6 for e in events):
+                fail(source, key, '%s: no %s event at t = %s' % (name, kind, x['after']),
+                      'set after to the time of a %s event, or name the robot (robot: ...)'
+                      % kind)
+        if 'tolerance' in x:
+            if 'reformed_within' not in x:
+                fail(source, key + '.tolerance', 'tolerance belongs to reformed_within',
+                      'e.g. {after: 259, reformed_within: 15, tolerance: 0.05}')
+            number(source, key + '.tolerance', x['tolerance'], positive=True)
+        if not ({'roles', 'always', 'max_slot_error', 'max_tracking_error', 'reformed_within',
+                 'detected_within', 'joined_within'} & set(x)):
             fail(source, key, 'nothing to check', 'add roles, always, max_slot_error, '
-                  'max_tracking_error or reformed_within')
-    return list(expect or [])
+                  'max_tracking_error, reformed_within, detected_within or joined_within')
+        out.append(x)
+    return out
 
 
 def parse(data, source='<string>', formations_file=None):
@@ -258,6 +298,7 @@ def parse(data, source='<string>', formations_file=None):
         obstacles.append((number(source, key + '.x', o.get('x')),
                           number(source, key + '.y', o.get('y')),
                           number(source, key + '.r', o.get('r'), positive=True)))
+    events = _parse_events(source, data.get('events'), robots)
     for sect, allowed in (('controller', CONTROLLER_KEYS), ('sim', SIM_KEYS),
                           ('role_manager', ROLE_MANAGER_KEYS)):
         if sect in data:
@@ -266,8 +307,8 @@ def parse(data, source='<string>', formations_file=None):
         name=str(data['name']), robots=list(robots), profile=profile_name, slots=slots,
         trajectory=dict(traj), mode=mode, rotate_period=period, localization=loc,
         initial_poses=poses, obstacles=obstacles,
-        events=_parse_events(source, data.get('events'), robots),
-        expect=_parse_expect(source, data.get('expect'), robots),
+        events=events,
+        expect=_parse_expect(source, data.get('expect'), robots, events, profile),
         duration=number(source, 'duration', data['duration'], positive=True),
         controller=dict(data.get('controller') or {}), sim=dict(data.get('sim') or {}),
         role_manager=dict(data.get('role_manager') or {}), seed=int(data.get('seed', 0)),

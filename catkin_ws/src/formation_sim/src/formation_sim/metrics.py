@@ -4,9 +4,22 @@
   current leader's ground-truth pose and the slot (l, phi) (eq. 3.6);
 * leader tracking error: distance from the leader's ground truth to the reference position;
 * min distance: between robot centres, failed robots included;
-* re-formed: every follower within 5 cm of its slot for 5 s.
-Roles over time come from the robots' heartbeats and controller states (the role each robot
-acted on, docs/INTERFACE.md); a robot whose reports stop (killed) has no role from then on.
+* re-formed: every follower within 5 cm (or the expectation's ``tolerance``) of its slot for 5 s;
+* detection latency: from the failed robot's last heartbeat to the first role table without it;
+* joined: a launched robot acts on the role (or the standby) the newest role table gives it.
+
+Roles over time come only from what the role manager and the robots published: the role tables
+(``/team/roles``, by their stamps) and the role each robot reported acting on (its heartbeats
+and controller states, merged: rosbag loses bursts of a busy topic on a loaded machine). A
+robot the newest table lists holds the role it last reported, however old that report (a
+robot that died unnoticed keeps its role); a robot the table no longer lists has none, unless
+it reported acting on a role after that table. The scenario's scripted event times are never
+used for roles.
+
+Ground truth is interpolated only between samples at most ``GT_GAP`` (or three sample periods,
+if longer) apart: where the bag lost a robot's ground truth for longer, its errors are not
+measured there (NaN, ``Timeline.known`` False) rather than taken from a chord across the gap; a
+window check says how much of its window was recorded and fails below ``MIN_RECORDED``.
 """
 import math
 
@@ -14,62 +27,111 @@ import numpy as np
 
 from formation_control.posture import slot_position
 
-STALE = 3.0          # [s] a robot whose last report is older has no role (kills end a role at
-                     # once, see Timeline; rosbag may lose ~2 s of reports on a loaded machine)
-GT_GAP = 0.1         # [s] longest gap in a ground truth drawn as one line (plots)
+STALE = 3.0          # [s] before the first role table: a report older than this gives no role
+GT_GAP = 0.1         # [s] longest gap in a ground truth that is interpolated across
+REPORT_GAP = 0.2     # [s] reports further apart than this: the bag lost some (they come >= 20 Hz)
 REFORM_TOL = 0.05    # [m]
 REFORM_HOLD = 5.0    # [s]
+MIN_RECORDED = 0.5   # a window check needs ground truth of the team over this share of it
+EPS = 1e-6           # [s] stamps are floats of simulated time
+
+
+def role_tables(run):
+    """The recorded role tables as (stamp, epoch, slots, standby), by stamp then epoch."""
+    return sorted(run.roles, key=lambda r: (r[0], r[1]))
+
+
+def reports(run, robot):
+    """(m, 3) array of (stamp, role, epoch) of robot's heartbeats and controller states, sorted,
+    duplicates merged."""
+    rows = [(t, role, epoch) for t, r, role, epoch, _ in run.heartbeats if r == robot]
+    s = run.states.get(robot)
+    if s is not None and len(s.t):
+        rows += list(zip(s.t, s.role, s.epoch))
+    if not rows:
+        return np.zeros((0, 3))
+    return np.unique(np.array(rows, dtype=float), axis=0)
+
+
+def _fill_lost_switches(rep, tables):
+    """Where the bag lost a robot's reports across a role change (two reports more than
+    REPORT_GAP apart, the later on a newer epoch), the change is put at the stamp of the table
+    the later report acts on, when that stamp lies in the gap: the robot cannot have acted on
+    the table before it was published, and had acted on it by its next report."""
+    if len(rep) < 2:
+        return rep
+    first_stamp = {}
+    for t, epoch, _, _ in tables:
+        first_stamp.setdefault(epoch, t)
+    extra = []
+    for a, b in zip(rep[:-1], rep[1:]):
+        if b[0] - a[0] > REPORT_GAP and b[2] > a[2]:
+            s = first_stamp.get(int(b[2]))
+            if s is not None and a[0] < s < b[0]:
+                extra.append((s, b[1], b[2]))
+    if not extra:
+        return rep
+    return np.unique(np.vstack([rep, np.array(extra)]), axis=0)
+
+
+def acted_roles(t, robot, rep, tables):
+    """(n,) the role robot held at the instants ``t`` (-1: none), from its reports ``rep``
+    (``reports``) and the role ``tables`` (``role_tables``); see the module docstring."""
+    rep = _fill_lost_switches(rep, tables)
+    n = len(t)
+    if len(rep):
+        j = np.searchsorted(rep[:, 0], t + EPS, side='right') - 1
+        has = j >= 0
+        jc = np.clip(j, 0, None)
+        rep_role = np.where(has, rep[jc, 1], -1).astype(int)
+        rep_t = np.where(has, rep[jc, 0], -np.inf)
+    else:
+        rep_role, rep_t = np.full(n, -1), np.full(n, -np.inf)
+    fresh = t - rep_t <= STALE
+    if not tables:
+        return np.where(fresh, rep_role, -1)
+    tt = np.array([x[0] for x in tables])
+    listed = np.array([robot in x[2] or robot in x[3] for x in tables])
+    k = np.searchsorted(tt, t + EPS, side='right') - 1
+    kc = np.clip(k, 0, None)
+    after_table = rep_t > tt[kc] + EPS
+    return np.where(k < 0, np.where(fresh, rep_role, -1),
+                    np.where(listed[kc], rep_role,
+                             np.where(after_table & fresh, rep_role, -1))).astype(int)
 
 
 class Timeline:
-    """Ground truth of every robot on one time grid, and each robot's role at each instant.
+    """Ground truth of every robot on one uniform time grid, where it was recorded
+    (``known``), and each robot's role at each instant (``acted_roles``)."""
 
-    ``down``: (robot, t0, t1) intervals in which the robot's controller was not running (from
-    the scenario's kill and launch events, ``down_intervals``)."""
-
-    def __init__(self, run, robots, n_roles, down=()):
+    def __init__(self, run, robots, n_roles):
         self.robots = list(robots)
-        ref = max(robots, key=lambda r: len(run.ground_truth[r].t))
+        self.n_roles = n_roles
         # Only where every robot's ground truth was recorded: rosbag may lose the last messages
         # of some topics when it is stopped, and a held last position would look like an error.
-        tracks = [run.ground_truth[r].t for r in robots if len(run.ground_truth[r].t)]
+        tracks = [run.ground_truth[r].t for r in robots if len(run.ground_truth[r].t) > 1]
         t0, t1 = max(t[0] for t in tracks), min(t[-1] for t in tracks)
-        t = run.ground_truth[ref].t
-        self.t = t[(t >= t0) & (t <= t1)]
+        dt = min(float(np.median(np.diff(t))) for t in tracks)
+        self.t = t0 + dt * np.arange(int(math.floor((t1 - t0) / dt + 1e-6)) + 1)
         n, k = len(self.t), len(robots)
         self.x, self.y, self.th = np.zeros((k, n)), np.zeros((k, n)), np.zeros((k, n))
+        self.known = np.zeros((k, n), dtype=bool)
+        gap = max(GT_GAP, 3.0 * dt)
         for i, r in enumerate(robots):
             g = run.ground_truth[r]
-            if len(g.t) == 0:
+            if len(g.t) < 2:
                 self.x[i] = self.y[i] = np.nan
                 continue
             self.x[i] = np.interp(self.t, g.t, g.x)
             self.y[i] = np.interp(self.t, g.t, g.y)
             self.th[i] = np.interp(self.t, g.t, np.unwrap(g.theta))
+            j = np.clip(np.searchsorted(g.t, self.t), 1, len(g.t) - 1)
+            self.known[i] = ((g.t[j] - g.t[j - 1] <= gap) | (np.abs(g.t[j] - self.t) < EPS)
+                             | (np.abs(g.t[j - 1] - self.t) < EPS))
+        tables = role_tables(run)
         self.role = np.full((k, n), -1, dtype=int)
-        # Heartbeats and ControllerState both carry the role acted on; merged, because rosbag
-        # record drops messages of a busy topic when it falls behind (its subscriber queue
-        # holds 100: /team/heartbeat, with every robot on it, loses bursts of ~2 s at 6x).
-        beats = {r: [] for r in robots}
-        for t, r, role, _, _ in run.heartbeats:
-            if r in beats:
-                beats[r].append((t, role))
-        for r in robots:
-            s = run.states[r]
-            beats[r].extend(zip(s.t, s.role))
         for i, r in enumerate(robots):
-            if len(beats[r]) == 0:
-                continue
-            bt, role = np.array(sorted(beats[r])).T
-            j = np.searchsorted(bt, self.t, side='right') - 1
-            ok = (j >= 0) & (self.t - bt[np.clip(j, 0, None)] <= STALE)
-            self.role[i] = np.where(ok, role[np.clip(j, 0, None)], -1)
-        # A killed robot stands still at once: from its kill it has no role (it must not count
-        # as a follower falling behind while its last reports are still fresh).
-        for r, t0, t1 in down:
-            if r in self.robots:
-                self.role[self.robots.index(r), (self.t >= t0) & (self.t < t1)] = -1
-        self.n_roles = n_roles
+            self.role[i] = acted_roles(self.t, r, reports(run, r), tables)
 
     def window(self, after=None, until=None):
         m = np.ones(len(self.t), dtype=bool)
@@ -78,6 +140,10 @@ class Timeline:
         if until is not None:
             m &= self.t <= until
         return m
+
+    def recorded(self, mask):
+        """Share of the instants in ``mask`` at which every robot's ground truth was recorded."""
+        return float(self.known.all(axis=0)[mask].mean()) if mask.any() else 0.0
 
     def roles_at(self, t):
         """The role table the robots acted on at t: robot name per role, "" when vacant."""
@@ -90,36 +156,29 @@ class Timeline:
         return slots
 
 
-def down_intervals(events):
-    """(robot, t_kill, t_next_launch or inf) for each ``kill`` event (scenario.Event list)."""
-    out = []
-    for k, e in enumerate(events):
-        if e.kind == 'kill':
-            back = [x.t for x in events[k + 1:] if x.kind == 'launch' and x.target == e.target]
-            out.append((e.target, e.t, back[0] if back else math.inf))
-    return out
-
-
 def slot_errors(tl, slots):
-    """(k, n) slot error of each robot while it is a follower (NaN otherwise)."""
+    """(k, n) slot error of each robot while it is a follower (NaN otherwise, and where its or
+    the leader's ground truth was not recorded)."""
     err = np.full(tl.x.shape, np.nan)
     leader = np.argmax(tl.role == 0, axis=0)
-    has_leader = (tl.role == 0).any(axis=0)
-    lx, ly, lth = (a[leader, np.arange(len(tl.t))] for a in (tl.x, tl.y, tl.th))
+    cols = np.arange(len(tl.t))
+    has_leader = (tl.role == 0).any(axis=0) & tl.known[leader, cols]
+    lx, ly, lth = (a[leader, cols] for a in (tl.x, tl.y, tl.th))
     for i in range(len(tl.robots)):
         for k, s in enumerate(slots, start=1):
-            m = (tl.role[i] == k) & has_leader
+            m = (tl.role[i] == k) & has_leader & tl.known[i]
             sx, sy = slot_position((lx, ly, lth), s.l, s.phi)
             err[i, m] = np.hypot(tl.x[i] - sx, tl.y[i] - sy)[m]
     return err
 
 
 def leader_errors(tl, trajectory):
-    """(n,) distance of the current leader to the reference position (NaN without leader)."""
+    """(n,) distance of the current leader to the reference position (NaN without leader or
+    where its ground truth was not recorded)."""
     ref = np.array([trajectory.position(t) for t in tl.t]).reshape(-1, 2)
     err = np.full(len(tl.t), np.nan)
     for i in range(len(tl.robots)):
-        m = tl.role[i] == 0
+        m = (tl.role[i] == 0) & tl.known[i]
         err[m] = np.hypot(tl.x[i] - ref[:, 0], tl.y[i] - ref[:, 1])[m]
     return err
 
@@ -135,7 +194,8 @@ def robot_tracking_errors(tl, trajectory, slots):
 
 
 def min_distances(tl):
-    """(n,) smallest centre distance between any two robots at each instant."""
+    """(n,) smallest centre distance between any two robots at each instant (NaN where it was
+    not recorded)."""
     k = len(tl.robots)
     if k < 2:
         return np.full(len(tl.t), np.inf)
@@ -143,16 +203,17 @@ def min_distances(tl):
     for i in range(k):
         for j in range(i + 1, k):
             d = np.fmin(d, np.hypot(tl.x[i] - tl.x[j], tl.y[i] - tl.y[j]))
-    return d
+    return np.where(tl.known.all(axis=0), d, np.nan)
 
 
 def obstacle_clearance(tl, obstacles, robot_radius):
-    """(n,) smallest surface clearance d - Ro - Rr to a static obstacle (inf without)."""
+    """(n,) smallest surface clearance d - Ro - Rr to a static obstacle (inf without; NaN where
+    not recorded)."""
     c = np.full(len(tl.t), np.inf)
     for (ox, oy, r) in obstacles:
         for i in range(len(tl.robots)):
             c = np.fmin(c, np.hypot(tl.x[i] - ox, tl.y[i] - oy) - r - robot_radius)
-    return c
+    return np.where(tl.known.all(axis=0), c, np.nan) if obstacles else c
 
 
 def rms(a):
@@ -160,44 +221,91 @@ def rms(a):
     return float(np.sqrt(np.mean(a ** 2))) if len(a) else float('nan')
 
 
-def reformation_time(tl, slot_err, t_event):
+def reformation_time(tl, slot_err, t_event, tol=REFORM_TOL):
     """Seconds from t_event to the start of the first 5-s window with every follower within
-    5 cm of its slot (None if never)."""
+    ``tol`` of its slot (None if never). Instants at which a follower's slot error was not
+    recorded neither count nor break the window."""
     m = tl.t >= t_event
     t = tl.t[m]
-    followers = np.isfinite(slot_err[:, m])
-    ok = np.where(followers, slot_err[:, m] <= REFORM_TOL, True).all(axis=0) \
+    followers = (tl.role[:, m] >= 1) & (tl.role[:, m] < tl.n_roles)
+    measured = np.isfinite(slot_err[:, m])
+    unknown = (followers & ~measured).any(axis=0)
+    ok = np.where(followers & measured, slot_err[:, m] <= tol, True).all(axis=0) \
         & followers.any(axis=0)
     start = None
-    for ti, good in zip(t, ok):
+    for ti, good, skip in zip(t, ok, unknown):
+        if skip:
+            continue
         if not good:
             start = None
         elif start is None:
             start = ti
-        elif ti - start >= REFORM_HOLD:
+        if start is not None and ti - start >= REFORM_HOLD:
             return start - t_event
     return None
 
 
-def detection_latency(run, robot, t_event):
+def detection_latency(run, robot, t_event, heard=()):
     """Seconds from robot's last heartbeat at or before t_event to the first role table (by its
     stamp) without it (docs/INTERFACE.md); None if no such table was published. The robot's
-    ControllerState, sent with each heartbeat, stands in for a heartbeat the bag lost."""
-    beats = [t for t, r, _, _, _ in run.heartbeats if r == robot and t <= t_event + 1e-6]
-    if robot in run.states:
-        beats += [t for t in run.states[robot].t if t <= t_event + 1e-6]
+    ControllerState, sent with each heartbeat, stands in for a heartbeat the bag lost, and so do
+    ``heard``: stamps of its heartbeats that the runner received itself."""
+    rep = reports(run, robot)
+    beats = [t for t in rep[:, 0] if t <= t_event + EPS] + \
+        [t for t in heard if t <= t_event + EPS]
     if not beats:
         return None
     last = max(beats)
-    for t, _, slots, standby in sorted(run.roles):
-        if t >= last and robot not in slots and robot not in standby:
-            return t - last
+    for t, _, slots, standby in role_tables(run):
+        if t >= last - EPS and robot not in slots and robot not in standby:
+            return max(0.0, t - last)
     return None
 
 
-def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contacts):
+def join_time(run, robot, t_event):
+    """Seconds from t_event to robot's first report (at or after t_event) acting on what the
+    newest role table gives it: its role, or standby (role -1) when the table lists it there,
+    on that table's epoch. None if it never did."""
+    tables = role_tables(run)
+    if not tables:
+        return None
+    tt = np.array([x[0] for x in tables])
+    for t, role, epoch in reports(run, robot):
+        if t < t_event - EPS:
+            continue
+        k = int(np.searchsorted(tt, t + EPS, side='right')) - 1
+        if k < 0:
+            continue
+        _, table_epoch, slots, standby = tables[k]
+        if int(epoch) != table_epoch:
+            continue
+        if (robot in slots and int(role) == list(slots).index(robot)) or \
+                (robot in standby and int(role) == -1):
+            return max(0.0, t - t_event)
+    return None
+
+
+def targets(x, events, kind):
+    """The robots an expectation at ``after`` concerns: its ``robot``, else the targets of the
+    ``kind`` events at that time."""
+    if 'robot' in x:
+        return [x['robot']]
+    return [e.target for e in events if e.kind == kind and abs(e.t - x['after']) < EPS]
+
+
+def _window_text(x):
+    return '[%s, %s]' % (x.get('after'), x.get('until'))
+
+
+def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contacts, run=None,
+             events=(), heard=None):
     """Check the scenario's ``expect`` entries; returns a list of (ok, text).
-    ``min_distance``: the run's smallest centre distance between two robots [m]."""
+
+    ``min_distance``: the run's smallest centre distance between two robots [m];
+    ``n_contacts``: the contacts counted; ``run`` (runlog.Run) and ``events`` (scenario.Event
+    list): for ``detected_within`` and ``joined_within``; ``heard``: {robot: [stamps]} of
+    heartbeats the runner received itself (``detection_latency``)."""
+    heard = heard or {}
     results = []
     for x in expect:
         if 'roles' in x:
@@ -205,36 +313,58 @@ def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contact
             want = list(x['roles']) + [''] * (tl.n_roles - len(x['roles']))
             results.append((got == want, 'roles at t=%g: expected %s, got %s' % (x['t'], want, got)))
         win = tl.window(x.get('after'), x.get('until'))
+        share = tl.recorded(win)
+        note = '' if share >= 0.999 else '; ground truth recorded over %.0f %% of it' % (
+            100 * share)
         if 'max_slot_error' in x:
-            e = np.nanmax(np.where(win, slot_err, np.nan)) if np.isfinite(slot_err[:, win]).any() \
-                else float('nan')
-            results.append((math.isfinite(e) and e <= x['max_slot_error'],
-                            'max slot error in [%s, %s]: %.4f m (limit %g m)'
-                            % (x.get('after'), x.get('until'), e, x['max_slot_error'])))
+            vals = slot_err[:, win]
+            e = float(np.nanmax(vals)) if np.isfinite(vals).any() else float('nan')
+            results.append((math.isfinite(e) and e <= x['max_slot_error'] and
+                            share >= MIN_RECORDED,
+                            'max slot error in %s: %.4g m (limit %g m)%s'
+                            % (_window_text(x), e, x['max_slot_error'], note)))
         if 'max_tracking_error' in x:
             if 'robot' in x:
                 row = track_err[tl.robots.index(x['robot'])]
             else:
-                row = np.nanmax(track_err, axis=0)
+                row = np.fmax.reduce(track_err, axis=0)     # (NaN only where all are)
             vals = row[win & np.isfinite(row)]
             e = float(vals.max()) if len(vals) else float('nan')
-            results.append((math.isfinite(e) and e <= x['max_tracking_error'],
-                            'max tracking error%s in [%s, %s]: %.4f m (limit %g m)'
-                            % (' of ' + x['robot'] if 'robot' in x else '', x.get('after'),
-                               x.get('until'), e, x['max_tracking_error'])))
+            results.append((math.isfinite(e) and e <= x['max_tracking_error'] and
+                            share >= MIN_RECORDED,
+                            'max tracking error%s in %s: %.4g m (limit %g m)%s'
+                            % (' of ' + x['robot'] if 'robot' in x else '', _window_text(x),
+                               e, x['max_tracking_error'], note)))
         if 'reformed_within' in x:
-            r = reformation_time(tl, slot_err, x['after'])
+            tol = x.get('tolerance', REFORM_TOL)
+            r = reformation_time(tl, slot_err, x['after'], tol)
             results.append((r is not None and r <= x['reformed_within'],
-                            're-formed %s after t=%g (limit %g s)' % (
-                                'never' if r is None else '%.2f s' % r, x['after'],
+                            're-formed (within %g m) %s after t=%g (limit %g s)' % (
+                                tol, 'never' if r is None else '%.2f s' % r, x['after'],
                                 x['reformed_within'])))
+        if 'detected_within' in x:
+            for robot in targets(x, events, 'kill'):
+                d = None if run is None else detection_latency(
+                    run, robot, x['after'], heard.get(robot, ()))
+                results.append((d is not None and d <= x['detected_within'],
+                                'failure of %s at t=%g detected %s (limit %g s)' % (
+                                    robot, x['after'], 'never' if d is None else
+                                    '%.3f s after its last heartbeat' % d,
+                                    x['detected_within'])))
+        if 'joined_within' in x:
+            for robot in targets(x, events, 'launch'):
+                j = None if run is None else join_time(run, robot, x['after'])
+                results.append((j is not None and j <= x['joined_within'],
+                                '%s launched at t=%g holds a role or standby %s (limit %g s)' % (
+                                    robot, x['after'], 'never' if j is None else
+                                    '%.3f s later' % j, x['joined_within'])))
         a = x.get('always') or {}
         if 'min_distance' in a:
             d = float(min_distance)
             results.append((d >= a['min_distance'], 'min inter-robot distance %.4f m (limit %g m)'
                             % (d, a['min_distance'])))
         if 'min_obstacle_clearance' in a:
-            c = float(np.min(clearance))
+            c = float(np.nanmin(clearance)) if np.isfinite(clearance).any() else float('nan')
             results.append((c >= a['min_obstacle_clearance'],
                             'min obstacle clearance d - Ro - Rr %.4f m (limit %g m)'
                             % (c, a['min_obstacle_clearance'])))

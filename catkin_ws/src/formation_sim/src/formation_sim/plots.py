@@ -168,13 +168,6 @@ def _place_labels(fig, ax, labels, marks=()):
     return placed
 
 
-
-def _known(tl, i):
-    """Where robot i's ground truth was recorded (``Timeline.known`` when the timeline marks
-    it; else where its interpolated path is finite)."""
-    known = getattr(tl, 'known', None)
-    return known[i] if known is not None else np.isfinite(tl.x[i]) & np.isfinite(tl.y[i])
-
 def plot_paths(path, tl, trajectory, obstacles, robot_radius, region_margin, events=()):
     """Paths with the reference, obstacles and their regions of influence (Fig. 3.8), and the
     points where robots failed (X), rejoined (triangle) or changed role (circle, Fig. 4.3 -
@@ -185,8 +178,7 @@ def plot_paths(path, tl, trajectory, obstacles, robot_radius, region_margin, eve
     ends = []      # start and end points (kept clear of the labels)
     for i, r in enumerate(tl.robots):
         c = COLOURS[i % len(COLOURS)]
-        known = _known(tl, i)
-        x, y = (np.where(known, a[i], np.nan) for a in (tl.x, tl.y))
+        x, y = (np.where(tl.known[i], a[i], np.nan) for a in (tl.x, tl.y))
         ax.plot(x, y, color=c, lw=1.2, label=r)
         seen = np.nonzero(np.isfinite(x) & np.isfinite(y))[0]
         if len(seen):

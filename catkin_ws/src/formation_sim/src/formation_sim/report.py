@@ -1,12 +1,20 @@
 """The report of a recorded run (no ROS): metrics, the scenario's checks, role changes, detection
-latencies, re-formation times; written as report.json beside the run's plots.
+latencies, join and re-formation times; written as report.json beside the run's plots.
 
 ``make_report`` works on a loaded ``runlog.Run``; ``analyse`` reads the bag (the rosbag API reads
-it offline, no master needed) and writes report.json and the plots.
+it offline, no master needed) and writes report.json and the plots. Beside the bag, the runner
+may give what it received itself (``Live``): the simulator's last SimStats (its minimum distance
+over every physics step and its contact counts, exact where the bag may have lost messages) and
+the killed robots' last heartbeats.
+
+Every run is checked, beyond its ``expect`` entries, for role conflicts (two robots acting on
+one role in one epoch) and, with two robots or more and no ``min_distance`` of its own, for the
+profile's distance bound (``profiles.RobotProfile.min_distance``).
 """
 import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
 
 import numpy as np
 
@@ -34,9 +42,21 @@ class Analysis:
     clearance: np.ndarray  # (n,) [m] smallest obstacle clearance d - Ro - Rr
 
 
+@dataclass
+class Live:
+    """What the runner received during the run, beside the bag (all optional).
+
+    ``min_robot_distance`` [m], ``contacts`` (robot and obstacle contacts and bounds exits):
+    from the simulator's last SimStats; ``heard``: robot -> stamps [s] of the last heartbeat
+    the runner had from it when it was killed."""
+    min_robot_distance: Optional[float] = None
+    contacts: Optional[int] = None
+    heard: Dict[str, List[float]] = field(default_factory=dict)
+
+
 def analyse_run(run, scn):
     """The metrics of ``run`` (a runlog.Run) recorded from scenario ``scn``."""
-    tl = metrics.Timeline(run, scn.robots, scn.n_roles, metrics.down_intervals(scn.events))
+    tl = metrics.Timeline(run, scn.robots, scn.n_roles)
     traj = scn.make_trajectory()
     profile = get_profile(scn.profile)
     return Analysis(
@@ -47,26 +67,54 @@ def analyse_run(run, scn):
         clearance=metrics.obstacle_clearance(tl, scn.obstacles, profile.radius))
 
 
-def min_robot_distance(a, sim_min_distance=None):
+def min_robot_distance(a, live=None):
     """The run's smallest distance between two robots' centres [m] (inf with one robot).
 
-    The simulator's own minimum over every physics step (SimStats.min_robot_distance), when
-    given, is exact and immune to messages rosbag lost; the recording's is taken with it."""
+    The simulator's own minimum over every physics step (SimStats.min_robot_distance: the
+    runner's last, else the bag's last), is exact and immune to messages rosbag lost; the
+    recording's is taken with it."""
     if len(a.scn.robots) < 2:
         return float('inf')
-    d = float(np.min(a.min_dist))
-    if sim_min_distance is not None:
-        d = min(d, sim_min_distance)
-    return d
+    d = [float(np.nanmin(a.min_dist))] if np.isfinite(a.min_dist).any() else []
+    if live is not None and live.min_robot_distance is not None:
+        d.append(float(live.min_robot_distance))
+    if a.run.sim_stats:
+        d.append(float(a.run.sim_stats[-1][4]))
+    return min(d) if d else float('nan')
 
 
-def checks(a, min_distance):
-    """(ok, text) for every ``expect`` entry, then the role-conflict check, and the conflicts.
+def contact_count(a, live=None):
+    """Contacts of the run: the simulator's own counts (robot and obstacle contacts, bounds
+    exits; the runner's last SimStats, else the bag's last), or the recorded /sim/contacts
+    messages if they are more."""
+    n = [len(a.run.contacts)]
+    if live is not None and live.contacts is not None:
+        n.append(int(live.contacts))
+    if a.run.sim_stats:
+        n.append(int(sum(a.run.sim_stats[-1][1:4])))
+    return max(n)
+
+
+def default_checks(scn, profile):
+    """The ``always`` entries every run gets when its file gives none: the profile's distance
+    bound with two robots or more."""
+    if len(scn.robots) > 1 and not any('min_distance' in (x.get('always') or {})
+                                       for x in scn.expect):
+        return [{'always': {'min_distance': profile.min_distance}}]
+    return []
+
+
+def checks(a, min_distance, n_contacts=None, live=None):
+    """(ok, text) for every ``expect`` entry, the default checks (``default_checks``), then the
+    role-conflict check; and the conflicts.
 
     Two robots acting on one role in one epoch must never happen, so that is checked in every
     run (INTERFACE.md)."""
-    results = metrics.evaluate(a.scn.expect, a.tl, a.slot_err, a.track_err, min_distance,
-                               a.clearance, len(a.run.contacts))
+    expect = list(a.scn.expect) + default_checks(a.scn, a.profile)
+    results = metrics.evaluate(
+        expect, a.tl, a.slot_err, a.track_err, min_distance, a.clearance,
+        contact_count(a, live) if n_contacts is None else n_contacts, run=a.run,
+        events=a.scn.events, heard=live.heard if live is not None else None)
     conflicts = role_conflict((r, role, epoch) for _, r, role, epoch, _ in a.run.heartbeats)
     results.append((not conflicts, 'role conflicts %d%s' % (
         len(conflicts), ': %s' % conflicts[:3] if conflicts else '')))
@@ -85,35 +133,39 @@ def role_changes(tl):
     return out
 
 
-def event_figures(a):
-    """({event: re-formation time [s]}, {kill: detection latency [s]}) of the scenario's events
-    (None where it never re-formed or was never detected)."""
-    reform, detection = {}, {}
+def event_figures(a, live=None):
+    """({event: re-formation time [s]}, {kill: detection latency [s]}, {launch: join time [s]})
+    of the scenario's events (None where it never re-formed, was never detected, never joined)."""
+    reform, detection, join = {}, {}, {}
+    heard = live.heard if live is not None else {}
     for e in a.scn.events:
         if e.kind == 'kill':
             detection['kill %s at %g' % (e.target, e.t)] = metrics.detection_latency(
-                a.run, e.target, e.t)
+                a.run, e.target, e.t, heard.get(e.target, ()))
+        if e.kind == 'launch':
+            join['launch %s at %g' % (e.target, e.t)] = metrics.join_time(a.run, e.target, e.t)
         if e.kind in ('kill', 'launch', 'freeze'):
             reform['%s %s at %g' % (e.kind, e.target, e.t)] = metrics.reformation_time(
                 a.tl, a.slot_err, e.t)
-    return reform, detection
+    return reform, detection, join
 
 
 def _nanmax(a):
     return float(np.nanmax(a)) if np.isfinite(a).any() else None
 
 
-def report_of(a, wall, sim_min_distance=None):
+def report_of(a, wall, live=None):
     """The report dict of an analysed run (JSON-ready: NaN as None).
 
-    ``wall``: the run's wall-clock time [s]; ``sim_min_distance``: the simulator's last
-    SimStats.min_robot_distance [m], or None."""
+    ``wall``: the run's wall-clock time [s]; ``live``: what the runner received itself
+    (``Live``), or None."""
     scn = a.scn
     steady_from = float(min(STEADY_FROM, 0.5 * scn.duration))
     steady = a.tl.window(after=steady_from)
-    min_d = min_robot_distance(a, sim_min_distance)
-    results, conflicts = checks(a, min_d)
-    reform, detection = event_figures(a)
+    min_d = min_robot_distance(a, live)
+    n_contacts = contact_count(a, live)
+    results, conflicts = checks(a, min_d, n_contacts, live)
+    reform, detection, join = event_figures(a, live)
     report = {
         'scenario': scn.name, 'source': scn.source,
         'duration_s': scn.duration, 'wall_time_s': round(wall, 2),
@@ -124,23 +176,27 @@ def report_of(a, wall, sim_min_distance=None):
         'slot_error_max_m': _nanmax(a.slot_err[:, steady]),
         'steady_state_from_s': steady_from,
         'min_inter_robot_distance_m': min_d if len(scn.robots) > 1 else None,
-        'min_obstacle_clearance_m': float(np.min(a.clearance)) if scn.obstacles else None,
-        'contacts': len(a.run.contacts),
+        'min_obstacle_clearance_m': (float(np.nanmin(a.clearance))
+                                     if scn.obstacles and np.isfinite(a.clearance).any()
+                                     else None),
+        'ground_truth_recorded': round(a.tl.recorded(a.tl.window()), 4),
+        'contacts': n_contacts,
         'contact_list': [{'t': c[0], 'kind': c[1], 'a': c[2], 'b': c[3], 'distance_m': c[4]}
                          for c in a.run.contacts],
         'role_changes': role_changes(a.tl),
         'role_conflicts': [c._asdict() for c in conflicts],
         'reformation_time_s': reform,
         'detection_latency_s': detection,
+        'join_time_s': join,
         'checks': [{'ok': bool(ok), 'check': text} for ok, text in results],
         'passed': all(ok for ok, _ in results),
     }
     return json.loads(json.dumps(report, default=float).replace('NaN', 'null'))
 
 
-def make_report(run, scn, wall, sim_min_distance=None):
+def make_report(run, scn, wall, live=None):
     """The report dict of ``run`` (a runlog.Run) recorded from scenario ``scn``."""
-    return report_of(analyse_run(run, scn), wall, sim_min_distance)
+    return report_of(analyse_run(run, scn), wall, live)
 
 
 def write_plots(out, a):
@@ -151,11 +207,11 @@ def write_plots(out, a):
                           a.scn.events, a.min_dist)
 
 
-def analyse(scn, bag, out, wall, sim_min_distance=None):
+def analyse(scn, bag, out, wall, live=None):
     """Report and plots of the run recorded in ``bag`` from scenario ``scn``: writes
-    out/report.json and out/*.png; returns (report, plot paths)."""
+    out/report.json and out/*.png; returns (report, plot paths). ``live``: ``Live`` or None."""
     a = analyse_run(load_run(bag, scn.robots), scn)
-    report = report_of(a, wall, sim_min_distance)
+    report = report_of(a, wall, live)
     with open(os.path.join(out, 'report.json'), 'w') as f:
         json.dump(report, f, indent=2)
     return report, write_plots(out, a)

@@ -43,6 +43,8 @@ class Run:
     roles: List[tuple] = field(default_factory=list)        # (t, epoch, slots, standby)
     contacts: List[tuple] = field(default_factory=list)     # (t, kind, a, b, distance)
     heartbeats: List[tuple] = field(default_factory=list)   # (t, robot, role, epoch, health)
+    # /sim/stats: (sim_time, robot_contacts, obstacle_contacts, bounds_exits, min_robot_distance)
+    sim_stats: List[tuple] = field(default_factory=list)
 
 
 def load_run(bag_path, robots):
@@ -65,6 +67,9 @@ def load_run(bag_path, robots):
                                   tuple(msg.standby)))
             elif topic == '/sim/contacts':
                 run.contacts.append((stamp.to_sec(), msg.kind, msg.a, msg.b, msg.distance))
+            elif topic == '/sim/stats':
+                run.sim_stats.append((msg.sim_time, msg.robot_contacts, msg.obstacle_contacts,
+                                      msg.bounds_exits, msg.min_robot_distance))
             elif topic == '/team/heartbeat':
                 run.heartbeats.append((msg.header.stamp.to_sec(), msg.robot, msg.role, msg.epoch,
                                        msg.health))

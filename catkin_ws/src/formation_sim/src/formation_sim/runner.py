@@ -5,6 +5,11 @@ controller is up, and is paused around each event (``/sim/pause_at``) so process
 
 The ROS client reads ROS_MASTER_URI when it connects, so the runner sets its own master's
 address in the environment before its first call (``start_team``).
+
+The runner judges nothing itself: a launched robot that the role manager does not take back
+while time is paused is left to the scenario's checks (``joined_within``, ``roles``) once time
+runs on. What it received beside the bag (``live``: the simulator's last SimStats, the killed
+robots' last heartbeats) goes into the report (``report.Live``).
 """
 import os
 import subprocess
@@ -23,6 +28,7 @@ from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
 from formation_sim.msg import SimStats
 from formation_sim.processes import free_port, stop_group
+from formation_sim.report import Live
 from formation_sim.srv import RobotFault
 
 # The checkout: launch/ sits at its top, three levels above formation_control's package folder
@@ -33,6 +39,7 @@ ROBOT_LAUNCH = os.path.join(REPO, 'launch', 'robot.launch')
 RECORDED = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/tf', '/sim/contacts',
             '/sim/stats', '/rosout']
 RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state']
+JOIN_WAIT = 30.0     # [s of wall time] with time paused, for the role manager to take a robot back
 
 
 def registered(node):
@@ -75,6 +82,7 @@ class Runner:
         self.beats = {}            # robot -> last heartbeat (wall time, msg)
         self.stats = None          # newest SimStats
         self.roles = None          # newest RoleTable
+        self.heard = {}            # robot -> [stamp of its last heartbeat when it was killed]
         self.pause_pub = None
 
     # -- processes ------------------------------------------------------------------------
@@ -244,8 +252,11 @@ class Runner:
             # still holds makes the relaunch shut down whatever node now has its old address
             self.wait(lambda: not registered(node), 30, '%s to exit and leave the master' % node)
             if e.kind == 'kill':
+                time.sleep(0.2)      # (a heartbeat still on its way)
                 with self.lock:
-                    self.beats.pop(e.target, None)
+                    beat = self.beats.pop(e.target, None)
+                if beat is not None:
+                    self.heard.setdefault(e.target, []).append(beat[1].header.stamp.to_sec())
         elif e.kind == 'launch':
             self.launch_robot(e)
         elif e.kind == 'freeze':
@@ -267,8 +278,20 @@ class Runner:
                   'a heartbeat from %s at t = %g s' % (e.target, e.t))
         self.wait(lambda: self.robot_connected(e.target), 30,
                   '%s/controller to connect to the simulator and the recorder' % e.target)
-        self.wait(lambda: self.acting(e.target), 30,
-                  'the role manager to take %s back' % e.target)
+        try:
+            self.wait(lambda: self.acting(e.target), JOIN_WAIT,
+                      'the role manager to take %s back' % e.target)
+        except RuntimeError as err:       # the checks judge it (the team is still up)
+            self.check_alive()
+            self.log('%s; simulated time runs on' % err)
+
+    def live(self):
+        """What the runner received beside the bag (``report.Live``)."""
+        s = self.stats
+        return Live(min_robot_distance=s.min_robot_distance if s is not None else None,
+                    contacts=(s.robot_contacts + s.obstacle_contacts + s.bounds_exits)
+                    if s is not None else None,
+                    heard={r: list(v) for r, v in self.heard.items()})
 
     def log(self, text):
         if not self.quiet:

@@ -5,13 +5,17 @@ every U(gap_min, gap_max) seconds of simulated time from ``start`` on: with no r
 a random robot's controller is killed (any role, the leader included); with ``max_failed``
 failed, a random failed robot is launched again (it joins as a new robot, thesis section 4.3);
 otherwise either, at random. The last ``settle`` seconds have no event, so the run ends
-re-formed. Expectations: no contact, never closer than 2 Rr, re-formed after every event
-(``reformed_within`` the time to the end); the runner adds the role-conflict check itself.
-The same seed gives the same scenario.
+re-formed. Every event is checked on its own: each kill detected within ``DETECT`` (from the
+robot's last heartbeat to the first role table without it), each launched robot holding a role
+or standby within ``JOIN``, the team re-formed within ``REFORM`` of each event; and, over the
+whole run, no contact and never closer than the profile's bound (``min_distance: profile``);
+the runner adds the role-conflict check itself. The same seed gives the same scenario.
 """
 import random
 
-from formation_control.profiles import get_profile
+DETECT = 0.3      # [s] a kill's detection (the S4 cases measure 0.16 - 0.18 s)
+JOIN = 1.0        # [s] a launched robot on a role or on standby
+REFORM = 60.0     # [s] re-formed after each event (generic profile)
 
 
 def soak_events(robots, duration, seed, start=60.0, gap=(20.0, 60.0), settle=120.0,
@@ -45,8 +49,12 @@ def soak_scenario(base, duration, seed, **kw):
     scn['seed'] = seed
     scn['duration'] = float(duration)
     scn['events'] = soak_events(base['robots'], duration, seed, **kw)
-    two_rr = 2.0 * get_profile(base.get('profile', 'generic')).radius
-    scn['expect'] = [{'after': e['t'], 'reformed_within': round(duration - e['t'] - 5.0, 2)}
-                     for e in scn['events']]
-    scn['expect'].append({'always': {'min_distance': two_rr, 'max_contacts': 0}})
+    scn['expect'] = []
+    for e in scn['events']:
+        if 'kill' in e:
+            scn['expect'].append({'after': e['t'], 'detected_within': DETECT})
+        else:
+            scn['expect'].append({'after': e['t'], 'joined_within': JOIN})
+        scn['expect'].append({'after': e['t'], 'reformed_within': REFORM})
+    scn['expect'].append({'always': {'min_distance': 'profile', 'max_contacts': 0}})
     return scn
