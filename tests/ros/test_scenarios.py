@@ -1,7 +1,9 @@
 """Scenarios end to end through the runner: its own master, team.launch, rosbag, report."""
 import json
 import os
+import re
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -121,6 +123,54 @@ def test_s4_leader_failure_and_recovery(ros_env, tmp_path):
     assert rep['reformation_time_s']['launch robot0 at 400'] <= 70.0
     tracking = [c for c in rep['checks'] if c['check'].startswith('max tracking error of robot1')]
     assert len(tracking) == 1 and tracking[0]['ok']
+
+
+def burn_cpus(n):
+    """``n`` processes that keep a core busy each (the load of a busy machine); kill them."""
+    return [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(n)]
+
+
+def figures(out):
+    """What a run must reproduce: every check's verdict and text, the role tables (stamp,
+    epoch, slots, standby), detection latencies, re-formation times, the minimum distance."""
+    rep = report(out)
+    return ([(c['ok'], c['check']) for c in rep['checks']], roles_in_bag(out / 'run.bag'),
+            rep['detection_latency_s'], rep['reformation_time_s'],
+            rep['min_inter_robot_distance_m'])
+
+
+@pytest.mark.xfail(reason='falls short (issue 10): the robots take up a new role table at the '
+                   'tick it happens to reach them, so runs still differ after a failure (idle: '
+                   're-formed 9.93 s with robot2 a moment without a role; 2 CPU burners: 10.53 s); '
+                   'the table must become part of the tick protocol', strict=False)
+def test_s4_leader_failure_reproduces_on_a_loaded_machine(ros_env, tmp_path):
+    """The tick order (README "Tick order"): s4_leader_failure on the idle machine and with two
+    CPU burners running gives the same verdicts, role tables and detection latencies,
+    re-formation times within 0.1 s and the minimum distance within 1 mm."""
+    runs = []
+    for load in (0, 2):
+        out = tmp_path / ('load%d' % load)
+        burners = burn_cpus(load)
+        try:
+            res = run_scenario(ros_env, 's4_leader_failure', out)
+        finally:
+            for b in burners:
+                b.kill()
+                b.wait()
+        assert res.returncode == 0, res.stdout + res.stderr
+        runs.append(figures(out))
+    (checks0, tables0, detect0, reform0, dmin0), (checks1, tables1, detect1, reform1, dmin1) = runs
+    # the verdicts and what they are about; their measured figures are compared below (the
+    # join time is not: the runner takes the relaunched robot back in wall-clock steps)
+    def verdicts(checks):     # (and without the share of ground truth the bag kept)
+        return [(ok, re.sub(r'\d+\.\d+(e-?\d+)?', '#', text.split('; ground truth')[0]))
+                for ok, text in checks]
+    assert verdicts(checks0) == verdicts(checks1)
+    assert tables0 == tables1
+    assert detect0 == detect1
+    assert reform0.keys() == reform1.keys()
+    assert all(abs(reform0[k] - reform1[k]) <= 0.1 for k in reform0), (reform0, reform1)
+    assert abs(dmin0 - dmin1) <= 0.001, (dmin0, dmin1)
 
 
 def test_role_manager_restart_changes_no_role(ros_env, tmp_path):

@@ -57,6 +57,18 @@ def test_a_robot_silent_longer_than_the_timeout_has_failed():
     assert d.alive(10.0, wall=10.0) == {'robot0'}
 
 
+def test_a_heartbeat_delivered_after_a_newer_one_changes_nothing():
+    """A robot's heartbeat thread starved between stamping and sending (two CPU burners): its
+    heartbeat of 9.625 s arrives after the one of 10.0 s. It must not make the robot look
+    silent since 9.625 s (a false failure at 10.0), nor bring back its older role."""
+    d = detector()
+    beat(d, 'robot0', 10.0, role=1, epoch=2)
+    beat(d, 'robot1', 10.25, role=2, epoch=2)
+    beat(d, 'robot0', 9.625, role=2, epoch=1)
+    assert d.alive(10.25, wall=10.25) == {'robot0', 'robot1'}
+    assert d.claims(10.25)['robot0'] == (1, 2)
+
+
 def test_a_robot_silent_exactly_one_timeout_is_still_alive():
     d = detector()
     beat(d, 'robot0', 10.0)

@@ -1,5 +1,7 @@
 """formation_control.robot_controller: what the controller node does per pose and between poses."""
 import math
+import threading
+import time
 
 import pytest
 
@@ -170,3 +172,42 @@ def test_heartbeats_go_on_in_wall_time_while_time_is_held_after_a_pose_ahead_of_
     assert c.due(20.02, 100.25, 20.033)        # held for 0.2 s of wall time: send
     assert not c.due(20.02, 100.3, 20.02)
     assert c.due(20.02, 100.46, 20.02)
+
+
+def test_a_follower_waits_for_the_state_its_leader_owes_and_not_for_a_failed_one():
+    """Lockstep tick order: the leader sends its state of tick k-1 before its command, so at
+    tick k the follower waits for it (it may still sit in another socket) unless the leader
+    went silent; the wait ends as soon as the state is in."""
+    state = LeaderState(4.0, 0.0, math.pi / 2, 0.14, 0.035)
+    rc = make('robot1')
+    rc.on_roles(TABLE)
+    rc.on_leader_state('robot0', 1.0, state)
+    rc.on_pose(1.0, (3.0, -1.0, math.pi / 2))
+    rc.on_leader_state('robot0', 1.05, state)
+    rc.on_pose(1.05, (3.0, -1.0, math.pi / 2))
+    # tick 1.1: the state of 1.05 is here, nothing owed
+    assert rc.wait_for_inputs(1.1, 0.0) == []
+    rc.on_pose(1.1, (3.0, -1.0, math.pi / 2))
+    # tick 1.15: the leader owes its state of 1.1; it comes 50 ms later from another thread
+    threading.Timer(0.05, rc.on_leader_state, ('robot0', 1.1, state)).start()
+    t0 = time.monotonic()
+    assert rc.wait_for_inputs(1.15, 5.0) == []
+    assert 0.03 < time.monotonic() - t0 < 4.0
+    tick = rc.on_pose(1.15, (3.0, -1.0, math.pi / 2))
+    assert tick.out.mode == 'tracking'
+    # tick 1.2: the leader failed after 1.1: its state of 1.15 never comes; the wait gives up
+    assert rc.wait_for_inputs(1.2, 0.05) == ['leader']
+    rc.on_pose(1.2, (3.0, -1.0, math.pi / 2))
+    # and from tick 1.25 on nothing is owed any more: no wait
+    t0 = time.monotonic()
+    assert rc.wait_for_inputs(1.25, 5.0) == [] and time.monotonic() - t0 < 1.0
+
+
+def test_a_tick_waits_for_the_other_robots_poses_of_the_same_tick():
+    rc = make('robot1')
+    rc.on_roles(TABLE)
+    rc.on_other_pose('robot2', 5.0, 5.0, 1.0)
+    rc.on_pose(1.0, (3.0, -1.0, math.pi / 2))
+    threading.Timer(0.05, rc.on_other_pose, ('robot2', 6.0, 6.0, 1.05)).start()
+    assert rc.wait_for_inputs(1.05, 5.0) == []
+    assert {o.name: o.x for o in rc.view.obstacles(upto=1.05)}['robot2'] == 6.0

@@ -63,12 +63,12 @@ def test_takes_role_table_messages_too():
 def test_only_the_current_leaders_state_counts():
     v = view()
     v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
-    v.on_leader_state('robot1', 3.0, STATE)         # not the leader (e.g. the one before)
+    v.on_leader_state('robot1', 3.0, STATE)      # not the leader (e.g. the one before)
     assert v.leader_state() == (None, None)
     v.on_leader_state('robot0', 3.1, STATE)
     assert v.leader_state() == (STATE, 3.1)
     v.on_roles(table(2, ['robot1', 'robot2', 'robot3', '']))   # robot0 failed
-    assert v.leader_state() == (None, None)         # its last state no longer counts
+    assert v.leader_state() == (STATE, 3.0)         # robot0's no longer counts; robot1's does
     v.on_leader_state('robot1', 3.2, STATE)
     assert v.leader_state() == (STATE, 3.2)
 
@@ -85,7 +85,7 @@ def test_a_robot_ignores_its_own_leader_state():
     v = view('robot0')
     v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
     v.on_leader_state('robot0', 1.0, STATE)
-    assert v.leader is None and v.leader_state() == (None, None)
+    assert v.leader == {} and v.leader_state() == (None, None)
 
 
 def test_no_leader_while_role_0_is_vacant():
@@ -102,7 +102,7 @@ def by_name(obstacles):
 
 def test_static_discs_come_first():
     v = view(obstacles=[(5.0, 5.0, 0.14), (1.0, -2.0, 0.3)])
-    v.on_pose('robot0', 0.0, 0.0)
+    v.on_pose('robot0', 0.0, 0.0, 1.0)
     obs = v.obstacles()
     assert [(o.name, o.x, o.y, o.radius, o.kind) for o in obs[:2]] == [
         ('obstacle0', 5.0, 5.0, 0.14, 'static'), ('obstacle1', 1.0, -2.0, 0.3, 'static')]
@@ -111,8 +111,8 @@ def test_static_discs_come_first():
 
 def test_other_robots_are_robots_before_any_table():
     v = view()
-    v.on_pose('robot0', 1.0, 2.0)
-    v.on_pose('robot4', 3.0, 4.0)
+    v.on_pose('robot0', 1.0, 2.0, 1.0)
+    v.on_pose('robot4', 3.0, 4.0, 1.0)
     obs = by_name(v.obstacles())
     assert (obs['robot0'].x, obs['robot0'].y, obs['robot0'].radius) == (1.0, 2.0, RR)
     assert obs['robot0'].kind == obs['robot4'].kind == 'robot'
@@ -121,7 +121,7 @@ def test_other_robots_are_robots_before_any_table():
 def test_robots_out_of_the_table_are_failed():
     v = view()
     for k, r in enumerate(ROBOTS):
-        v.on_pose(r, float(k), 0.0)
+        v.on_pose(r, float(k), 0.0, 1.0)
     v.on_roles(table(2, ['robot1', 'robot2', 'robot3', 'robot4'], []))
     obs = by_name(v.obstacles())
     assert 'robot2' not in obs                        # itself
@@ -134,10 +134,67 @@ def test_robots_out_of_the_table_are_failed():
 
 def test_the_last_pose_of_each_robot_counts():
     v = view()
-    v.on_pose('robot1', 1.0, 1.0)
-    v.on_pose('robot1', 2.0, 3.0)
-    v.on_pose('robot2', 9.0, 9.0)       # its own pose is no obstacle
+    v.on_pose('robot1', 1.0, 1.0, 1.0)
+    v.on_pose('robot1', 2.0, 3.0, 1.1)
+    v.on_pose('robot2', 9.0, 9.0, 1.1)       # its own pose is no obstacle
     obs = by_name(v.obstacles())
     assert (obs['robot1'].x, obs['robot1'].y) == (2.0, 3.0)
     assert set(obs) == {'obstacle0', 'robot1'}
 
+
+
+# -- the tick order ------------------------------------------------------------------------
+def test_at_a_tick_the_previous_ticks_leader_state_and_this_ticks_poses_count():
+    v = view()
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    later = LeaderState(9.0, 9.0, 0.0, 0.2, 0.0)
+    v.on_leader_state('robot0', 1.0, STATE)
+    v.on_pose('robot1', 1.0, 1.0, 1.0)
+    # the leader's state of tick 1.1 arrives before our own pose of 1.1: it changes nothing
+    # at tick 1.1, whose leader state is the one of 1.0; at 1.2 it counts
+    v.on_leader_state('robot0', 1.1, later)
+    assert v.leader_state(before=1.1) == (STATE, 1.0)
+    assert v.leader_state(before=1.2) == (later, 1.1)
+    # poses count up to the tick, not beyond
+    v.on_pose('robot1', 5.0, 5.0, 1.1)
+    v.on_pose('robot1', 7.0, 7.0, 1.2)
+    assert by_name(v.obstacles(upto=1.1))['robot1'].x == 5.0
+    assert by_name(v.obstacles(upto=1.0))['robot1'].x == 1.0
+    v.on_pose('robot3', 2.0, 2.0, 1.2)
+    assert 'robot3' not in by_name(v.obstacles(upto=1.1))    # no pose by then
+
+
+def test_a_late_older_state_does_not_replace_a_newer_one():
+    v = view()
+    v.on_leader_state('robot0', 1.1, STATE)
+    v.on_leader_state('robot0', 1.0, LeaderState(0.0, 0.0, 0.0, 0.0, 0.0))
+    assert v.leader_state(before=2.0) == (STATE, 1.1)
+
+
+def test_a_tick_is_owed_the_leaders_previous_state_and_the_others_poses_of_regular_senders():
+    v = view()                                         # robot2
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    assert v.owed(1.0, None, None) == []               # our first pose: nothing expected
+    v.on_pose('robot1', 0.0, 0.0, 1.0)
+    v.on_pose('robot3', 0.0, 0.0, 1.0)
+    v.on_leader_state('robot0', 1.0, STATE)
+    # tick 1.1 (previous 1.0, earlier 0.9): robot1 and robot3 sent poses at 1.0, so owe 1.1;
+    # the leader's state of 1.0 is in, and it never sent one at 0.9 anyway
+    assert sorted(v.owed(1.1, 1.0, 0.9)) == ['robot1', 'robot3']
+    v.on_pose('robot1', 0.0, 0.0, 1.1)
+    v.on_pose('robot3', 0.0, 0.0, 1.1)
+    assert v.owed(1.1, 1.0, 0.9) == []
+    # tick 1.2: the leader led at 1.0, so it owes its state of 1.1
+    v.on_pose('robot1', 0.0, 0.0, 1.2)
+    v.on_pose('robot3', 0.0, 0.0, 1.2)
+    assert v.owed(1.2, 1.1, 1.0) == ['leader']
+    v.on_leader_state('robot0', 1.1, STATE)
+    assert v.owed(1.2, 1.1, 1.0) == []
+    # tick 1.4: robot3 and the leader went silent after 1.2 and 1.1: nothing owed by them
+    v.on_pose('robot1', 0.0, 0.0, 1.3)
+    v.on_pose('robot1', 0.0, 0.0, 1.4)
+    assert v.owed(1.4, 1.3, 1.2) == []
+    # on standby no leader state is owed
+    v.on_roles(table(2, ['robot0', 'robot1', '', 'robot3'], ['robot2']))
+    v.on_leader_state('robot0', 1.4, STATE)
+    assert v.owed(1.6, 1.5, 1.4) == []

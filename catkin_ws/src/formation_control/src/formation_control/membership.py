@@ -52,7 +52,10 @@ class FailureDetector:
         self._lock = threading.Lock()
 
     def heartbeat(self, robot, stamp, role, epoch, health, wall):
-        """Record one heartbeat (stamp [s], arrived at ``wall`` [s]).
+        """Record one heartbeat (stamp [s], arrived at ``wall`` [s]). One stamped before the
+        newest already heard from the robot is a late delivery (a robot's heartbeat thread
+        starved between stamping and sending, seen with two CPU burners) and is ignored: it
+        would make the robot look one failure timeout late, and its role and health are old.
 
         :returns: True the first time ``robot`` is heard while not in the roster (the caller
             warns once); its heartbeats are ignored. False otherwise.
@@ -64,6 +67,8 @@ class FailureDetector:
                 return first
             if robot not in self._beats:
                 self._order.append(robot)
+            elif float(stamp) < self._beats[robot].stamp:
+                return False
             self._beats[robot] = Beat(float(stamp), int(role), int(epoch), int(health), wall)
         return False
 

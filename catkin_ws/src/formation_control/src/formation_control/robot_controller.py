@@ -3,7 +3,10 @@
 ``nodes/controller`` turns messages into the ``on_*`` calls and a ``Tick`` into messages. Per
 pose (``on_pose``):
 
-1. the role, the leader state and the obstacles from the robot's ``TeamView``;
+1. the role, the leader state and the obstacles from the robot's ``TeamView``: the leader's
+   state of the previous tick, the others' poses up to this one, so that the order in which
+   the inputs of one tick arrive changes nothing (README "Tick order"); in lockstep the node
+   first waits (``wait_for_inputs``) for those still owed;
 2. ``FormationController.step``: desired posture, avoidance or tracking, saturated command;
 3. the health (``health.Health``): a robot that is not OK (NO_POSE, NO_DRIVER) is stopped
    (INTERFACE.md), so its command is zero;
@@ -12,7 +15,8 @@ pose (``on_pose``):
 
 Between poses the node calls ``check`` (the watchdogs: no pose, driver down) and stops the robot
 when it is not OK. The ``on_*`` inputs come from several threads (one per subscription, the
-heartbeat loop, the marker timer): they are serialised by a lock. Times s, lengths m, angles rad.
+heartbeat loop, the marker timer): they are serialised by a lock (a condition, on which a
+tick waits for an owed leader state). Times s, lengths m, angles rad.
 """
 import math
 import threading
@@ -73,7 +77,8 @@ class RobotController:
         self.view = TeamView(name, scenario.robots, scenario.n_roles, profile.radius,
                              scenario.obstacles, static_roles)
         self.health = health_mod.Health(pose_timeout, wall_clock)
-        self.lock = threading.Lock()
+        self.lock = threading.Condition()
+        self.stamps = (None, None)        # the stamps of the pose before last, and the last
         self.pose = None                  # (x, y, theta), the last finite pose
         self.last_out = None              # the last Output
         self.last_cmd = (0.0, 0.0)        # the last command sent
@@ -92,10 +97,23 @@ class RobotController:
     def on_leader_state(self, robot, t, state):
         with self.lock:
             self.view.on_leader_state(robot, t, state)
+            self.lock.notify_all()
 
-    def on_other_pose(self, robot, x, y):
+    def on_other_pose(self, robot, x, y, t):
         with self.lock:
-            self.view.on_pose(robot, x, y)
+            self.view.on_pose(robot, x, y, t)
+            self.lock.notify_all()
+
+    def wait_for_inputs(self, t, timeout):
+        """Before the tick of the pose stamped t, in lockstep: wait up to ``timeout`` [s wall]
+        for what the tick is owed (``TeamView.owed``: in lockstep each is on its way once time
+        moved on; the leader sends its state before its command). Returns what never came
+        (a failed sender; the tick goes on without it), [] when all did."""
+        def owed():
+            return self.view.owed(t, self.stamps[1], self.stamps[0])
+        with self.lock:
+            self.lock.wait_for(lambda: not owed(), timeout)
+            return owed()
 
     def on_driver_status(self, now, level, message=''):
         with self.lock:
@@ -108,10 +126,10 @@ class RobotController:
         if not all(math.isfinite(p) for p in pose):
             return None
         with self.lock:
-            self.pose = tuple(pose)
+            self.pose, self.stamps = tuple(pose), (self.stamps[1], t)
             role, epoch = self.view.role_epoch()
-            leader, leader_t = self.view.leader_state()
-            obstacles = self.view.obstacles()
+            leader, leader_t = self.view.leader_state(before=t)
+            obstacles = self.view.obstacles(upto=t)
             self.health.on_pose(t)
             status, notes = self._set_status(self.health.check(t))
         out = self.core.step(t, pose, role, leader, leader_t, obstacles)

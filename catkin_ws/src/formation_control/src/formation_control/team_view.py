@@ -17,12 +17,22 @@ leader states from ``/team/leader_state``, the other robots' poses) and reads ba
   last pose with the profile's radius Rr: kind 'robot' while the newest table has it in a slot
   or on standby (or there is no table yet), 'failed' otherwise: a failed robot stays on the
   floor and is an obstacle for everyone else (thesis section 4.3).
+* The tick order (README "Tick order"): at a pose stamped t, the leader state stamped before t
+  (the previous tick's: the leader sends its state of tick t only after its own pose of t) is
+  extrapolated to t (``FormationController.desired``), and the other robots' poses count up to
+  t (``upto=t``). What a tick still waits for is ``owed``: the leader's state of the previous
+  tick, the others' poses of this one, each only from a sender whose stream was regular (it
+  sent the tick before), so a failed sender is waited for once, never again.
 
 Pure (no rospy): the controller node holds the lock; lengths m, angles rad, times s.
 """
+import math
+from collections import deque
+
 from formation_control.limit_cycle import Obstacle
 
 NO_ROLE = -1     # the role of a robot that acts on none (Heartbeat.role)
+HISTORY = 8      # stamped inputs kept per robot: the newest before a tick is among them
 
 
 class TeamView:
@@ -53,8 +63,8 @@ class TeamView:
                                  for k, (x, y, r) in enumerate(static_obstacles)]
         self.static_roles = bool(static_roles)
         self.table = None       # the newest role table (anything with epoch, slots, standby)
-        self.leader = None      # (t, posture.LeaderState, robot) of the last leader state heard
-        self.others = {}        # robot -> (x, y), its last pose
+        self.leader = {}        # robot -> deque of (t, posture.LeaderState) it sent
+        self.others = {}        # robot -> deque of (t, x, y), its poses
 
     # -- inputs ---------------------------------------------------------------------------
     def on_roles(self, table):
@@ -68,14 +78,14 @@ class TeamView:
 
     def on_leader_state(self, robot, t, state):
         """A leader state (posture.LeaderState) that ``robot`` stamped at t [s]; our own is
-        dropped. Only the last one heard is kept: ``leader_state`` checks who sent it."""
+        dropped. Kept per sender: ``leader_state`` takes the current leader's."""
         if robot != self.name:
-            self.leader = (t, state, robot)
+            self.leader.setdefault(robot, deque(maxlen=HISTORY)).append((t, state))
 
-    def on_pose(self, robot, x, y):
-        """Another robot's position [m]."""
+    def on_pose(self, robot, x, y, t):
+        """Another robot's position [m], stamped t [s]."""
         if robot != self.name:
-            self.others[robot] = (x, y)
+            self.others.setdefault(robot, deque(maxlen=HISTORY)).append((t, x, y))
 
     # -- outputs --------------------------------------------------------------------------
     def static_role(self):
@@ -98,21 +108,44 @@ class TeamView:
         slots = list(self.table.slots) if self.table is not None else self.robots
         return slots[0] if slots else None
 
-    def leader_state(self):
-        """(LeaderState, its stamp t [s]) of the current leader, or (None, None)."""
-        if self.leader is not None:
-            t, state, robot = self.leader
-            if robot == self.leader_robot():
-                return state, t
-        return None, None
+    def leader_state(self, before=math.inf):
+        """(LeaderState, its stamp t [s]) of the current leader, the newest stamped before
+        ``before``, or (None, None)."""
+        found = _newest(self.leader.get(self.leader_robot(), ()), before)
+        return (found[1], found[0]) if found else (None, None)
 
-    def obstacles(self):
-        """limit_cycle.Obstacle list: the static discs, then the other robots (kind 'robot'
-        or 'failed', see the module docstring)."""
+    def owed(self, t, previous, earlier):
+        """What a tick at pose stamp t [s] still lacks, given our two previous pose stamps
+        ``previous`` and ``earlier`` (None before them): the current leader's state of the
+        previous tick when we follow and it sent one of the tick before ('leader'), and each
+        other robot's pose of this tick when it sent one of the previous ('robot3'). A list."""
+        if previous is None:
+            return []
+        owed = [r for r, poses in self.others.items()
+                if previous <= max(p[0] for p in poses) < t]
+        if self.role_epoch()[0] >= 1 and earlier is not None:
+            stamps = [e[0] for e in self.leader.get(self.leader_robot(), ())]
+            if stamps and earlier <= max(stamps) < previous:
+                owed.append('leader')
+        return owed
+
+    def obstacles(self, upto=math.inf):
+        """limit_cycle.Obstacle list: the static discs, then the other robots at their newest
+        pose stamped at or before ``upto`` (kind 'robot' or 'failed', see the module
+        docstring)."""
         members = (set(self.table.slots) | set(self.table.standby)
                    if self.table is not None else None)
         obs = list(self.static_obstacles)
-        for robot, (x, y) in self.others.items():
-            kind = 'robot' if members is None or robot in members else 'failed'
-            obs.append(Obstacle(robot, x, y, self.radius, kind))
+        for robot, poses in self.others.items():
+            found = _newest(poses, upto, inclusive=True)
+            if found:
+                kind = 'robot' if members is None or robot in members else 'failed'
+                obs.append(Obstacle(robot, found[1], found[2], self.radius, kind))
         return obs
+
+
+def _newest(stamped, bound, inclusive=False):
+    """The entry (t, ...) of ``stamped`` with the largest t < ``bound`` (<= when
+    ``inclusive``), or None."""
+    return max((e for e in stamped if e[0] < bound or inclusive and e[0] == bound),
+               key=lambda e: e[0], default=None)

@@ -1,0 +1,106 @@
+"""The tick order (README "Tick order") through a real controller node: what a follower commands
+at each tick does not depend on the order in which that tick's inputs reach it. The test feeds
+robot1 of s4_nominal (a follower) its pose and the leader's state in an adversarial order
+(its pose of tick k before the leader's state of tick k-1, which it must wait for), and checks
+every command against the ROS-free RobotController fed the same messages in the order of the
+protocol. Wall-clock time (no simulator); the stamps are the instants of publication."""
+import math
+import time
+
+import rospy
+from geometry_msgs.msg import PoseStamped, Twist
+
+from formation_control.msg import LeaderState, RoleTable
+from formation_control.paths import SCENARIO_DIR
+from formation_control.posture import LeaderState as Leader
+from formation_control.profiles import get_profile
+from formation_control.robot_controller import RobotController
+from formation_control.roles import RoleTable as CoreTable
+from formation_control.scenario import load
+from harness import Recorder, wait_until
+
+ROBOT, LEADER = 'robot1', 'robot0'
+SLOTS = ['robot0', 'robot1', 'robot2', 'robot3']
+POSE = (3.3, -0.7, 1.6)              # near robot1's slot, behind the leader
+LATE = 0.25                          # [s wall] the leader's state comes this much after the pose
+
+
+def leader_at(k):
+    """The leader's state at tick k: on the 4 m circle, moving."""
+    a = 0.035 * 0.05 * k
+    return Leader(4.0 * math.cos(a), 4.0 * math.sin(a), a + math.pi / 2, 0.14, 0.035)
+
+
+def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ros):
+    node = ros.start(['rosrun', 'formation_control', 'controller', '__ns:=/' + ROBOT,
+                      '_scenario:=s4_nominal', '_robot:=' + ROBOT, '_input_wait:=2.0'],
+                     'controller_tick_order')
+    pose_pub = rospy.Publisher('/%s/pose' % ROBOT, PoseStamped, queue_size=10)
+    ls_pub = rospy.Publisher('/team/leader_state', LeaderState, queue_size=10)
+    roles = rospy.Publisher('/team/roles', RoleTable, queue_size=1, latch=True)
+    cmds = Recorder('/%s/mobile_base/cmd_vel' % ROBOT, Twist)
+    try:
+        wait_until(lambda: pose_pub.get_num_connections() and ls_pub.get_num_connections(), 30,
+                   what='the controller to subscribe')
+        table = RoleTable(epoch=1, slots=SLOTS, standby=[])
+        table.header.stamp = rospy.Time.now()
+        roles.publish(table)
+        time.sleep(0.5)                          # the table is in before the first tick
+
+        def pose(stamp):
+            m = PoseStamped()
+            m.header.frame_id, m.header.stamp = 'world', stamp
+            m.pose.position.x, m.pose.position.y = POSE[0], POSE[1]
+            m.pose.orientation.z = math.sin(POSE[2] / 2)
+            m.pose.orientation.w = math.cos(POSE[2] / 2)
+            pose_pub.publish(m)
+
+        def state(stamp, s):
+            m = LeaderState(robot=LEADER, epoch=1, x=s.x, y=s.y, theta=s.theta, v=s.v, w=s.w,
+                            v_dot=s.v_dot, w_dot=s.w_dot)
+            m.header.stamp = stamp
+            ls_pub.publish(m)
+
+        # Per tick, what reaches the follower, in this order. 'state', k: the leader's state of
+        # tick k; 'late': after LATE s of wall time. Early ticks (1, 4): the leader's state of
+        # the tick comes before the pose and must not count; late ticks (3, 6): the pose comes
+        # before the leader's state of the previous tick, which the follower must wait for.
+        ticks = [[('pose', 0), ('state', 0)],
+                 [('state', 1), ('pose', 1)],
+                 [('pose', 2)],
+                 [('pose', 3), ('late', 2), ('state', 3)],
+                 [('state', 4), ('pose', 4)],
+                 [('pose', 5)],
+                 [('pose', 6), ('late', 5), ('state', 6)]]
+        stamps = []
+        for k, steps in enumerate(ticks):
+            n = len(cmds.snapshot())
+            stamps.append(rospy.Time.now())
+            for what, j in steps:
+                if what == 'late':
+                    time.sleep(LATE)
+                if what == 'pose':
+                    pose(stamps[j])
+                else:
+                    state(stamps[j], leader_at(j))
+                time.sleep(0.02)
+            cmds.wait_count(n + 1, 10, 'the command of tick %d' % k)
+        got = [(c.linear.x, c.angular.z) for c in cmds.snapshot()[-len(ticks):]]
+
+        # the ROS-free controller, fed in the protocol's order: at tick k the states of the
+        # ticks before k are in, the one of tick k comes after the pose
+        core = RobotController(ROBOT, load('%s/s4_nominal.yaml' % SCENARIO_DIR),
+                               get_profile('generic'))
+        core.on_roles(CoreTable(epoch=1, slots=tuple(SLOTS), standby=()))
+        want = []
+        for k, t in enumerate(stamps):
+            want.append(core.on_pose(t.to_sec(), POSE).cmd)
+            core.on_leader_state(LEADER, t.to_sec(), leader_at(k))
+        assert want[0] == (0.0, 0.0) and any(v != 0.0 for v, _ in want[1:]), want
+        for k, (g, w) in enumerate(zip(got, want)):
+            assert abs(g[0] - w[0]) < 1e-9 and abs(g[1] - w[1]) < 1e-9, (k, got, want)
+    finally:
+        for p in (pose_pub, ls_pub, roles):
+            p.unregister()
+        cmds.close()
+    assert 'Traceback' not in node.output(), node.output()
