@@ -197,6 +197,18 @@ def test_s3_4_periodic_leader_switch(ros_env, tmp_path):
     assert report(tmp_path)['min_inter_robot_distance_m'] >= 0.21
 
 
+def run_failure_case(ros_env, out, name, role_tables):
+    """Run a failure case: it passes, publishes exactly ``role_tables`` (slots, in order) and
+    every failure is detected within 0.3 s; returns its report."""
+    res = run_scenario(ros_env, name, out)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert [slots for _, _, slots, _ in roles_in_bag(out / 'run.bag')] == role_tables
+    rep = report(out)
+    for event, latency in rep['detection_latency_s'].items():
+        assert latency is not None and 0.0 < latency <= 0.3, event
+    return rep
+
+
 S4_FAILURES = {
     # scenario: the role tables in order (thesis section 4.3, docs/thesis_model.md section 5)
     's4_fail_role1': [['robot0', 'robot1', 'robot2', 'robot3'],
@@ -216,13 +228,7 @@ S4_FAILURES = {
 def test_s4_failure_cases(ros_env, tmp_path, name):
     """Each failure case of the thesis's section 4.3: the role-table sequence, detection within
     0.3 s, the remaining followers re-formed within 15 s, nobody closer than 2 Rr + 2 cm."""
-    res = run_scenario(ros_env, name, tmp_path)
-    assert res.returncode == 0, res.stdout + res.stderr
-    tables = roles_in_bag(tmp_path / 'run.bag')
-    assert [slots for _, _, slots, _ in tables] == S4_FAILURES[name]
-    rep = report(tmp_path)
-    for event, latency in rep['detection_latency_s'].items():
-        assert latency is not None and 0.0 < latency <= 0.3, event
+    rep = run_failure_case(ros_env, tmp_path, name, S4_FAILURES[name])
     for event, t in rep['reformation_time_s'].items():
         if not event.endswith('at 340'):          # (s4_fail_2_1_0: robot3 is alone then)
             assert t is not None and t <= 15.0, (event, t)
@@ -244,13 +250,7 @@ E4_FAILURES = {
 def test_e4_failure_cases(ros_env, tmp_path, name):
     """E4 (e-puck2): the role-table sequence, detection within 0.3 s, re-formed within 60 s,
     nobody closer than 2 Rr + 1 cm, no contact, no conflict."""
-    res = run_scenario(ros_env, name, tmp_path)
-    assert res.returncode == 0, res.stdout + res.stderr
-    tables = roles_in_bag(tmp_path / 'run.bag')
-    assert [slots for _, _, slots, _ in tables] == E4_FAILURES[name]
-    rep = report(tmp_path)
-    for event, latency in rep['detection_latency_s'].items():
-        assert latency is not None and 0.0 < latency <= 0.3, event
+    rep = run_failure_case(ros_env, tmp_path, name, E4_FAILURES[name])
     assert all(t is not None and t <= 60.0 for e, t in rep['reformation_time_s'].items()
                if e.startswith('kill')), rep['reformation_time_s']
     assert all(t <= 1.0 for t in rep['join_time_s'].values())

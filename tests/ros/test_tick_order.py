@@ -8,9 +8,9 @@ import math
 import time
 
 import rospy
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import PoseStamped
 
-from formation_control.msg import LeaderState, RoleTable
+from formation_control.msg import ControllerState, LeaderState, RoleTable
 from formation_control.paths import SCENARIO_DIR
 from formation_control.posture import LeaderState as Leader
 from formation_control.profiles import get_profile
@@ -38,7 +38,8 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
     pose_pub = rospy.Publisher('/%s/pose' % ROBOT, PoseStamped, queue_size=10)
     ls_pub = rospy.Publisher('/team/leader_state', LeaderState, queue_size=10)
     roles = rospy.Publisher('/team/roles', RoleTable, queue_size=1, latch=True)
-    cmds = Recorder('/%s/mobile_base/cmd_vel' % ROBOT, Twist)
+    # each tick's command, stamped with its pose (the heartbeat loop's stops are not ticks)
+    states = Recorder('/%s/controller/state' % ROBOT, ControllerState)
     try:
         wait_until(lambda: pose_pub.get_num_connections() and ls_pub.get_num_connections(), 30,
                    what='the controller to subscribe')
@@ -74,7 +75,7 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
                  [('pose', 6), ('late', 5), ('state', 6)]]
         stamps = []
         for k, steps in enumerate(ticks):
-            n = len(cmds.snapshot())
+            n = len(states.snapshot())
             stamps.append(rospy.Time.now())
             for what, j in steps:
                 if what == 'late':
@@ -84,8 +85,9 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
                 else:
                     state(stamps[j], leader_at(j))
                 time.sleep(0.02)
-            cmds.wait_count(n + 1, 10, 'the command of tick %d' % k)
-        got = [(c.linear.x, c.angular.z) for c in cmds.snapshot()[-len(ticks):]]
+            states.wait_count(n + 1, 10, 'the command of tick %d' % k)
+        by_stamp = {m.header.stamp: (m.v, m.w) for m in states.snapshot()}
+        got = [by_stamp[t] for t in stamps]
 
         # the ROS-free controller, fed in the protocol's order: at tick k the states of the
         # ticks before k are in, the one of tick k comes after the pose
@@ -102,5 +104,5 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
     finally:
         for p in (pose_pub, ls_pub, roles):
             p.unregister()
-        cmds.close()
+        states.close()
     assert 'Traceback' not in node.output(), node.output()
