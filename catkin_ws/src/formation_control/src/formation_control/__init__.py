@@ -1,7 +1,8 @@
 """formation_control: the control core of the formation-control stack, one module a concern.
 
-None of these modules imports rospy (``rviz_markers`` builds messages, nothing more); the nodes
-in ``nodes/`` are the ROS side: parameters in, topics out.
+None of these modules imports rospy (``rviz_markers`` builds messages, nothing more) but
+``ros_node``, the nodes' shared start; the nodes in ``nodes/`` are the ROS side: parameters in,
+topics out.
 
 Control (the thesis):
   kinematics          unicycle / differential-drive model (eq. 3.2): sinc, exact arcs, wheels, saturation
@@ -22,6 +23,7 @@ Nodes' logic (ROS-free, as the nodes run it):
   launch_xml          the per-robot launch XML that /team/bringup starts
   rviz_markers        visualization_msgs markers for the controller and the monitor
   colours             role colours
+  ros_node            init_node for the nodes: leave the master completely on shutdown
 Team data:
   schema              the checks of every team file and their one error type
   scenario            scenario files (docs/INTERFACE.md "Scenarios")
