@@ -42,14 +42,18 @@ RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller
 JOIN_WAIT = 30.0     # [s of wall time] with time paused, for the role manager to take a robot back
 
 
-def registered(node):
-    """Whether the master still holds ``node``'s name (any registration, parameter
-    subscriptions included, which ``rosnode.get_node_names`` does not list)."""
+def node_uri(node):
+    """``node``'s XML-RPC address as the master holds it (any registration, parameter
+    subscriptions included, which ``rosnode.get_node_names`` does not list), or None."""
     try:
-        rosgraph.Master('/scenario_runner').lookupNode(node)
-        return True
+        return rosgraph.Master('/scenario_runner').lookupNode(node)
     except rosgraph.MasterError:
-        return False
+        return None
+
+
+def registered(node):
+    """Whether the master still holds ``node``'s name (``node_uri``)."""
+    return node_uri(node) is not None
 
 
 def check_launch_files():
@@ -119,13 +123,19 @@ class Runner:
 
     def on_beat(self, msg):
         with self.lock:
-            self.beats[msg.robot] = (time.monotonic(), msg)
+            old = self.beats.get(msg.robot)
+            if old is None or msg.header.stamp >= old[1].header.stamp:   # (as the role
+                self.beats[msg.robot] = (time.monotonic(), msg)        # manager: late = old)
 
     def on_stats(self, msg):
         self.stats = msg
 
     def on_roles(self, msg):
         self.roles = msg
+
+    def hears_from(self, uri):
+        """Whether our /team/heartbeat subscription still has a link from the node at ``uri``."""
+        return uri is not None and uri in {c.endpoint_id for c in self.beat_sub.impl.connections}
 
     def acting(self, robot):
         """Whether robot is in the newest role table and its heartbeat acts on that epoch."""
@@ -181,7 +191,8 @@ class Runner:
         self.wait(lambda: rosgraph.Master('/runner').is_online(), 20, 'the ROS master')
         rospy.set_param('/use_sim_time', True)
         ros_node.init_node('scenario_runner', disable_signals=True)
-        rospy.Subscriber('/team/heartbeat', Heartbeat, self.on_beat, queue_size=100)
+        self.beat_sub = rospy.Subscriber('/team/heartbeat', Heartbeat, self.on_beat,
+                                         queue_size=100)
         rospy.Subscriber('/sim/stats', SimStats, self.on_stats, queue_size=10)
         rospy.Subscriber('/team/roles', RoleTable, self.on_roles, queue_size=10)
         self.pause_pub = rospy.Publisher('/sim/pause_at', Float64, queue_size=1, latch=True)
@@ -247,12 +258,16 @@ class Runner:
         self.log('event at t = %g s: %s %s' % (e.t, e.kind, e.target))
         if e.kind in ('kill', 'kill_node'):
             node = '/%s/controller' % e.target if e.kind == 'kill' else e.target
+            uri = node_uri(node)
             rosnode.kill_nodes([node])
             # gone from the master's registry, not just from its topic lists: a name the master
             # still holds makes the relaunch shut down whatever node now has its old address
             self.wait(lambda: not registered(node), 30, '%s to exit and leave the master' % node)
             if e.kind == 'kill':
-                time.sleep(0.2)      # (a heartbeat still on its way)
+                # its heartbeat link closed: every heartbeat it sent has been read (rospy calls
+                # back in the link's own thread, before it drops the link)
+                self.wait(lambda: not self.hears_from(uri), 30,
+                          'the heartbeat link of %s to close' % node)
                 with self.lock:
                     beat = self.beats.pop(e.target, None)
                 if beat is not None:
