@@ -1,6 +1,6 @@
 <!-- One robot's nodes: its controller and, when not simulated (sim:=hil or false), its e-puck2
-     driver (package epuck2_driver, which arrives with the driver issue: until then the check
-     below stops with that message). Used by team.launch for every robot (through
+     driver /<robot>/epuck2_driver (package epuck2_driver; in hil it connects to the simulator's
+     firmware emulator, on real robots to the roster's address). Used by team.launch for every robot (through
      /team/bringup), and by hand or by the scenario runner to bring a failed robot back:
        roslaunch launch/robot.launch robot:=robot0 scenario:=s4_leader_failure -->
 <launch>
@@ -22,6 +22,11 @@
        missing mode), before any node starts -->
   <param unless="$(arg checked)" name="/team/config_$(arg robot)" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)'"/>
   <group ns="$(arg robot)">
+    <!-- the driver's parameters (address, port, the profile's wheel geometry) from the team's
+         files, loaded as its private namespace: launch_modes.driver_params -->
+    <param if="$(eval sim != 'true')" name="epuck2_driver" type="yaml" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)' --driver"/>
+    <node if="$(eval sim != 'true')" pkg="epuck2_driver" type="epuck2_driver" name="epuck2_driver"
+          output="log" machine="$(arg machine)"/>
     <node pkg="formation_control" type="controller" name="controller" output="log"
           machine="$(arg machine)">
       <param name="robot" value="$(arg robot)"/>

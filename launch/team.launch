@@ -37,8 +37,10 @@
     <param name="clock_period" value="$(arg clock_period)" type="str"/>
     <param name="start_paused" value="$(arg start_paused)"/>
     <param name="sync" value="$(arg sync)"/>
-    <!-- driver/status: the simulator's (always OK) only where no driver publishes it -->
+    <!-- driver/status: the simulator's (always OK) only where no driver publishes it; in hil
+         the robots' bodies move from what their firmware emulators receive -->
     <param name="driver_status" value="$(eval sim == 'true')"/>
+    <param name="hil" value="$(eval sim == 'hil')"/>
     <!-- time starts when every robot is up (unless a runner holds and resumes it) -->
     <param name="wait_for_team" value="$(eval 0 if start_paused else 60)"/>
   </node>

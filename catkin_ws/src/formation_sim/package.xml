@@ -16,6 +16,7 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
   <depend>formation_control</depend>
+  <exec_depend>epuck2_driver</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rospkg</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

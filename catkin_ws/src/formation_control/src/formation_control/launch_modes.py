@@ -76,3 +76,34 @@ def resolve_modes(sim, localization, scenario_localization, source='the scenario
             'workspace yet (it arrives with the localization issue). Fix: localization:=ideal'
             % (where, LOCALIZATION_PACKAGE))
     return Modes(sim, loc)
+
+
+HIL_ADDRESS = '127.0.0.1'
+EMULATOR_PORT_PARAM = '/sim/emulators/%s'   # set by the simulator in hil (formation_sim.hil)
+
+
+def driver_params(modes, robot, profile, roster=None, source='the roster'):
+    """The e-puck2 driver's private parameters for ``robot`` (robot.launch gives them to
+    /<robot>/epuck2_driver; the driver imports nothing from this package): its address (in hil
+    the simulator's emulator, whose port the simulator sets in EMULATOR_PORT_PARAM; on real
+    robots the roster's address and port) and the wheel geometry of ``profile``
+    (profiles.RobotProfile). Raises LaunchModeError with the fix for a robot type the driver
+    cannot drive or a real team without a roster."""
+    if not profile.steps_per_rev:
+        raise LaunchModeError(
+            'sim:=%s runs e-puck2 drivers, but the robot profile is %r. Fix: profile: epuck2 in '
+            'the scenario, or sim:=true' % (modes.sim, profile.name))
+    params = dict(wheel_radius=profile.wheel_radius, axle=profile.axle,
+                  steps_per_rev=profile.steps_per_rev,
+                  speed_clamp=int(round(profile.wheel_clamp / profile.metres_per_step)))
+    if modes.simulated:
+        params.update(epuck2_address=HIL_ADDRESS, port_param=EMULATOR_PORT_PARAM % robot)
+        return params
+    entry = {r.name: r for r in roster.robots}.get(robot) if roster is not None else None
+    if entry is None:
+        raise LaunchModeError(
+            'sim:=false drives the real robots, whose addresses come from a roster: %s. Fix: '
+            'give roster:=FILE with {name: %s, tag_id, address, port} for each robot'
+            % ('none given' if roster is None else '%s has no robot %s' % (source, robot), robot))
+    params.update(epuck2_address=entry.address, port=entry.port)
+    return params

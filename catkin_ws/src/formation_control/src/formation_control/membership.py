@@ -144,9 +144,9 @@ class RoleManager:
     :param failure_timeout, wall_grace: as for ``FailureDetector``.
     :param rotate_period: [s] between leader switches (``rotation_period``), None: none.
 
-    Start: at a fresh team start (every roster robot heard, all without a role at epoch 0) the
-    roles are assigned at once, in roster order. Otherwise (a restart while the team runs) the
-    manager listens for one failure timeout from ``listen``, then rebuilds the table from the
+    Start: at a fresh team start (every roster robot heard, healthy, all without a role at
+    epoch 0) the roles are assigned at once, in roster order. Otherwise (a restart while the
+    team runs, or a robot not healthy at the start) the manager listens for one failure timeout from ``listen``, then rebuilds the table from the
     heartbeats' claims, continuing the epoch, so that no robot changes role. After the start,
     ``update`` follows failures and joins and rotates on schedule.
     """
@@ -175,10 +175,12 @@ class RoleManager:
             self.t0 = now
 
     def fresh(self):
-        """Every roster robot heard, none acting on a role (epoch 0): a new team."""
+        """Every roster robot heard and healthy, none acting on a role (epoch 0): a new team.
+        (A robot whose driver has not linked yet, NO_DRIVER, would otherwise lose its role in
+        the first update and join at the end: the start waits for it, or one timeout.)"""
         beats = self.detector.beats()
         return (set(self.assigner.roster) <= set(beats)
-                and all(b.role < 0 and b.epoch == 0 for b in beats.values()))
+                and all(b.role < 0 and b.epoch == 0 and b.health == OK for b in beats.values()))
 
     def should_start(self, now):
         """Whether to ``start`` at ``now`` [s]: a fresh team, or one timeout of listening."""

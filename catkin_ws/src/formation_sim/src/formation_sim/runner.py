@@ -71,8 +71,8 @@ def check_launch_files():
 class Runner:
     """One run of scenario ``scn`` with its logs, ROS home and bag in folder ``out``."""
 
-    def __init__(self, scn, out, speedup, clock_period, quiet):
-        self.scn, self.out, self.quiet = scn, out, quiet
+    def __init__(self, scn, out, speedup, clock_period, quiet, sim='true'):
+        self.scn, self.out, self.quiet, self.sim = scn, out, quiet, sim
         self.speedup, self.clock_period = speedup, clock_period
         self.procs = []
         self.env = dict(os.environ)
@@ -203,13 +203,18 @@ class Runner:
         self.start(['rosbag', 'record', '-O', bag, '__name:=recorder'] + topics, 'rosbag')
         self.start(['roslaunch', TEAM_LAUNCH, 'scenario:=' + self.scn.source,
                     'start_paused:=true', 'speedup:=%g' % self.speedup,
-                    'clock_period:=%g' % self.clock_period, 'sync:=true'], 'team')
+                    'clock_period:=%g' % self.clock_period, 'sync:=true', 'sim:=' + self.sim],
+                   'team')
         return bag
 
     def wait_for_team(self):
         self.wait(lambda: self.stats is not None, 60, 'the simulator')
         self.wait(lambda: set(self.scn.robots) <= set(self.beats), 90,
                   'a heartbeat from every robot (%s)' % ' '.join(self.scn.robots))
+        # healthy, so that the role manager starts the team in join order (in hil: every
+        # driver linked to its emulator)
+        self.wait(lambda: all(self.beats[r][1].health == Heartbeat.OK for r in self.scn.robots),
+                  30, 'every robot to report OK (in hil: its driver linked)')
         for r in self.scn.robots:
             self.wait(lambda: self.robot_connected(r), 30,
                       '%s/controller to connect to the simulator and the recorder' % r)
@@ -284,7 +289,7 @@ class Runner:
         """A failed robot back (robot.launch), waited for until the role manager takes it."""
         with self.lock:
             self.beats.pop(e.target, None)
-        self.start(['roslaunch', ROBOT_LAUNCH, 'robot:=' + e.target,
+        self.start(['roslaunch', ROBOT_LAUNCH, 'robot:=' + e.target, 'sim:=' + self.sim,
                     'scenario:=' + self.scn.source], 'launch_%s_%g' % (e.target, e.t))
         # Up means: it heartbeats on the current simulated time, i.e. it receives /clock
         # (a new node first reports t = 0, before its /clock subscription connects).

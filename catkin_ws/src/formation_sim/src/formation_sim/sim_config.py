@@ -36,6 +36,12 @@ Options (private parameters of /sim; lengths m, times s of simulated time unless
       for real-time use.
   driver_status (bool, true): publish <robot>/driver/status for the absent drivers; false when
       real e-puck2 drivers publish it (hardware in the loop).
+  hil (bool, false): hardware in the loop (team.launch sim:=hil): the simulator runs one e-puck2
+      firmware emulator per robot (epuck2_driver.emulator, a TCP server on a free loopback port
+      given in the parameter /sim/emulators/<robot>), the robots' drivers connect to them, and
+      each body moves from the wheel speeds its emulator received; the robots' own cmd_vel is
+      not used. No command watchdog here (the driver's is tested) and no driver status (the
+      drivers'). Needs a stepper robot profile (epuck2).
 """
 import math
 from dataclasses import dataclass, field
@@ -137,6 +143,7 @@ class SimConfig:
     sync: bool = False
     sync_timeout: float = 1.0        # [s wall]
     driver_status: bool = True
+    hil: bool = False
 
     @property
     def ideal(self):
@@ -173,6 +180,11 @@ class SimConfig:
             raise ValueError('~localization: unknown value %r; use one of %s'
                              % (localization, ' | '.join(LOCALIZATIONS)))
         watchdog = _flag('watchdog', opt('watchdog', True))
+        hil = _flag('hil', own('hil', False))
+        if hil and not profile.steps_per_rev:
+            raise ValueError('~hil: the firmware emulators speak e-puck2, but the robot profile is '
+                             '%r. Fix: profile: epuck2 in the scenario, or sim:=true'
+                             % profile.name)
         accel = _optional('accel_limit', opt('accel_limit', None))
         bounds = _optional('bounds', opt('bounds', None))
         if bounds is not None and len(bounds) != 4:
@@ -185,7 +197,7 @@ class SimConfig:
             dt=period('physics_rate', 100.0), clock_period=num('clock_period', 0.01),
             ground_truth_period=period('ground_truth_rate', 30.0),
             pose_period=period('pose_rate', 30.0),
-            cmd_timeout=num('cmd_timeout', 0.5) if watchdog else None,
+            cmd_timeout=num('cmd_timeout', 0.5) if watchdog and not hil else None,
             pose_noise_xy=num('pose_noise_xy', 0.0),
             pose_noise_theta=math.radians(num('pose_noise_theta_deg', 0.0)),
             pose_latency=num('pose_latency', 0.0), pose_dropout=num('pose_dropout', 0.0),
@@ -198,7 +210,8 @@ class SimConfig:
             wait_for_team=_number('wait_for_team', own('wait_for_team', 0.0)),
             sync=_flag('sync', own('sync', False)),
             sync_timeout=_number('sync_timeout', own('sync_timeout', 1.0)),
-            driver_status=_flag('driver_status', own('driver_status', True)))
+            driver_status=_flag('driver_status', own('driver_status', True)) and not hil,
+            hil=hil)
 
     def make_world(self):
         """The physics (formation_sim.world.World) of this configuration."""

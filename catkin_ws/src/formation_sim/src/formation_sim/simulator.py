@@ -63,10 +63,13 @@ class Simulator:
                                            cfg.pose_period, cfg.clock_period)]
 
     # -- inputs, from any thread --------------------------------------------------------
-    def command(self, robot, v, w):
-        """A command of ``robot``; returns the world's error string for a refused one."""
+    def command(self, robot, v, w, answer=True):
+        """A command of ``robot``; returns the world's error string for a refused one.
+        ``answer``: it answers the last poses (lockstep); False for one that does not (in hil,
+        a driver's watchdog stop after its controller died)."""
         with self.lock:
-            self.lockstep.on_command(robot)
+            if answer:
+                self.lockstep.on_command(robot)
             return self.world.set_command(robot, v, w)
 
     def heard(self, robots, stamps):

@@ -1,0 +1,12 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(epuck2_driver)
+
+find_package(catkin REQUIRED)
+
+catkin_python_setup()
+
+catkin_package()
+
+file(GLOB NODE_SCRIPTS LIST_DIRECTORIES false ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*)
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
