@@ -14,10 +14,10 @@ from harness import ROOT
 DATA = os.path.join(ROOT, 'tests', 'data')
 
 
-def run_scenario(ros_env, scenario, out, timeout=900):
+def run_scenario(ros_env, scenario, out, timeout=900, sim='true'):
     return subprocess.run(['rosrun', 'formation_sim', 'run_scenario', scenario, '--out',
-                           str(out), '--quiet'], env=ros_env.env, capture_output=True, text=True,
-                          timeout=timeout)
+                           str(out), '--quiet', '--sim', sim], env=ros_env.env,
+                          capture_output=True, text=True, timeout=timeout)
 
 
 def report(out):
@@ -197,10 +197,10 @@ def test_s3_4_periodic_leader_switch(ros_env, tmp_path):
     assert report(tmp_path)['min_inter_robot_distance_m'] >= 0.21
 
 
-def run_failure_case(ros_env, out, name, role_tables):
+def run_failure_case(ros_env, out, name, role_tables, sim='true'):
     """Run a failure case: it passes, publishes exactly ``role_tables`` (slots, in order) and
     every failure is detected within 0.3 s; returns its report."""
-    res = run_scenario(ros_env, name, out)
+    res = run_scenario(ros_env, name, out, sim=sim)
     assert res.returncode == 0, res.stdout + res.stderr
     assert [slots for _, _, slots, _ in roles_in_bag(out / 'run.bag')] == role_tables
     rep = report(out)
@@ -246,11 +246,14 @@ E4_FAILURES = {
 }
 
 
-@pytest.mark.parametrize('name', sorted(E4_FAILURES))
-def test_e4_failure_cases(ros_env, tmp_path, name):
+@pytest.mark.parametrize('name,sim', [(n, 'true') for n in sorted(E4_FAILURES)]
+                         + [('e4_leader_failure', 'hil')])
+def test_e4_failure_cases(ros_env, tmp_path, name, sim):
     """E4 (e-puck2): the role-table sequence, detection within 0.3 s, re-formed within 60 s,
-    nobody closer than 2 Rr + 1 cm, no contact, no conflict."""
-    rep = run_failure_case(ros_env, tmp_path, name, E4_FAILURES[name])
+    nobody closer than 2 Rr + 1 cm, no contact, no conflict; e4_leader_failure in hil too
+    (every command through the robot's driver, TCP and its firmware emulator), with the
+    scenario's own expectations (its 1 mm slot and tracking bounds included)."""
+    rep = run_failure_case(ros_env, tmp_path, name, E4_FAILURES[name], sim)
     assert all(t is not None and t <= 60.0 for e, t in rep['reformation_time_s'].items()
                if e.startswith('kill')), rep['reformation_time_s']
     assert all(t <= 1.0 for t in rep['join_time_s'].values())
@@ -362,3 +365,21 @@ def test_freeze_and_drop_localization_events(ros_env, tmp_path):
     no_pose = [t for t, h in health if h != 0]
     assert no_pose and 30.4 <= min(no_pose) <= 30.7 and max(no_pose) <= 33.1, no_pose[:3]
     assert report(tmp_path)['contacts'] == 0
+
+
+def test_hil_a_robot_whose_link_drops_loses_its_role_and_rejoins_at_the_end(ros_env, tmp_path):
+    """sim:=hil, robot2's Wi-Fi link cut for 3 s (its emulator serves no client): its driver
+    reports the link down, its heartbeat NO_DRIVER, the role manager gives robot3 its role;
+    once the driver has reconnected robot2 joins again at the end of the join order
+    (Algorithm 3), all read from the role tables the team published."""
+    res = run_scenario(ros_env, os.path.join(DATA, 'e4_hil_link_loss.yaml'), tmp_path, sim='hil')
+    assert res.returncode == 0, res.stdout + res.stderr
+    tables = roles_in_bag(tmp_path / 'run.bag')
+    assert [slots for _, _, slots, _ in tables] == [
+        ['robot0', 'robot1', 'robot2', 'robot3'], ['robot0', 'robot1', 'robot3', ''],
+        ['robot0', 'robot1', 'robot3', 'robot2']]
+    beats = [(m.header.stamp.to_sec(), m.health) for _, m, _ in
+             rosbag.Bag(str(tmp_path / 'run.bag')).read_messages(['/team/heartbeat'])
+             if m.robot == 'robot2']
+    lost = [t for t, h in beats if h == 2]                  # Heartbeat.NO_DRIVER
+    assert lost and 60.0 <= min(lost) < 60.2 and max(lost) < 70.0, (min(lost), max(lost))

@@ -70,7 +70,8 @@ class DriverCore:
         self.reader = p.PacketReader(images=images)
         self.odom = Odometry(geometry)
         self.dither = Dither(geometry.clamp)
-        self.link = False
+        self.link = False             # the robot answers on a connection
+        self.tcp = False              # a TCP connection is made
         self.link_error = 'not connected yet'
         self.last_cmd = None          # ROS time of the newest cmd_vel
         self.moving = False           # wheels commanded to non-zero since the last stop
@@ -81,10 +82,13 @@ class DriverCore:
 
     # -- link -----------------------------------------------------------------------------
     def connected(self, now, wall):
-        """The TCP link is up: returns the first packet, which starts the robot's stream (the
-        firmware is silent until it gets one). Its speeds are those in force (zero after the
-        watchdog)."""
-        self.link, self.link_error = True, ''
+        """A TCP connection is made: returns the first packet, which starts the robot's stream
+        (the firmware is silent until it gets one; its speeds are those in force, zero after
+        the watchdog). The link counts as up from the robot's first reply on (``feed``): a
+        connection the robot does not serve (another client's, a robot leaving the Wi-Fi) is
+        not a link."""
+        self.link, self.link_error = False, 'connected, waiting for the robot\'s first reply'
+        self.tcp = True
         self.last_rx = (now, wall)
         self.reader = p.PacketReader(images=self.reader.images, errors=self.reader.errors)
         self.counts['connects'] += 1
@@ -94,11 +98,11 @@ class DriverCore:
         return p.encode_command(first)
 
     def disconnected(self, reason):
-        self.link, self.link_error = False, reason
+        self.link, self.tcp, self.link_error = False, False, reason
 
     def stalled(self, now, wall):
-        """Whether a link that is up has been silent for ``link_timeout`` in ROS and wall time."""
-        if not self.link or self.last_rx is None:
+        """Whether a connection has been silent for ``link_timeout`` in ROS and wall time."""
+        if not self.tcp or self.last_rx is None:
             return False
         t0, w0 = self.last_rx
         return now - t0 > self.link_timeout and wall - w0 > self.link_timeout
@@ -160,9 +164,12 @@ class DriverCore:
 
     # -- the robot's stream ---------------------------------------------------------------
     def feed(self, now, wall, data):
-        """Bytes from the robot at ``now``: the readings they complete (Reading, ImageReading)."""
+        """Bytes from the robot at ``now``: the readings they complete (Reading, ImageReading).
+        The first bytes on a connection bring the link up."""
         if data:
             self.last_rx = (now, wall)
+            if self.tcp and not self.link:
+                self.link, self.link_error = True, ''
         out: List[object] = []
         for packet in self.reader.feed(data):
             if packet.kind == p.SENSORS:

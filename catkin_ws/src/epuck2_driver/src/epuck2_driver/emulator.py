@@ -34,6 +34,7 @@ class EmulatorServer:
         self.sock.listen(1)
         self.port = self.sock.getsockname()[1]
         self.conn = None
+        self.offline = False             # the link fault: no client is served
         self.clients = 0                 # clients served so far
         self.sent = 0                    # reply cycles sent
         self._now = None                 # the host time of the last advance [s]
@@ -52,6 +53,9 @@ class EmulatorServer:
                 conn, _ = self.sock.accept()
             except OSError:
                 return                                  # closed
+            if self.offline:                            # out of Wi-Fi range: refused
+                conn.close()
+                continue
             conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
             conn.settimeout(SEND_TIMEOUT)
             with self.lock:
@@ -81,8 +85,14 @@ class EmulatorServer:
             if not data:
                 return                                  # the client closed
             with self.lock:
+                silent = not self.firmware.streaming
                 applied = self.firmware.receive(data)
                 speeds = (self.firmware.left, self.firmware.right)
+                # the firmware answers its first command within a loop cycle; here at once,
+                # so that a client linking while the host's time is held hears the robot
+                first = self.firmware.replies() if applied and silent else b''
+            if first:
+                self._send(conn, first)
             if applied and self.on_command:
                 self.on_command(*speeds)
 
@@ -104,14 +114,17 @@ class EmulatorServer:
 
             data, conn = self.firmware.replies(), self.conn
         if data:
+            self._send(conn, data)
+
+    def _send(self, conn, data):
+        try:
+            conn.sendall(data)
+            self.sent += 1
+        except OSError:                                 # (socket.timeout too) drop the client
             try:
-                conn.sendall(data)
-                self.sent += 1
-            except OSError:                             # (socket.timeout too) drop the client
-                try:
-                    conn.shutdown(socket.SHUT_RDWR)
-                except OSError:
-                    pass
+                conn.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
 
     def start_paced(self, clock=time.monotonic):
         """Drive ``advance`` from ``clock`` (wall time) in a thread of its own."""
@@ -122,6 +135,17 @@ class EmulatorServer:
         t = threading.Thread(target=run, daemon=True)
         t.start()
         return t
+
+    def set_offline(self, offline):
+        """The link fault (a robot out of Wi-Fi range): while ``offline`` the client is dropped
+        and new ones are closed at once; the motors keep their speed, as the firmware's do."""
+        self.offline = bool(offline)
+        conn = self.conn
+        if offline and conn is not None:
+            try:
+                conn.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
 
     def close(self):
         self._closed.set()

@@ -28,7 +28,7 @@ SIM_KEYS = {'speedup', 'clock_period', 'physics_rate', 'pose_rate', 'ground_trut
             'cmd_timeout', 'watchdog', 'pose_noise_xy', 'pose_noise_theta_deg', 'pose_latency',
             'pose_dropout', 'wheel_bias_std', 'wheel_factor_std', 'accel_limit', 'bounds'}
 ROLE_MANAGER_KEYS = {'failure_timeout'}
-EVENT_KINDS = {'kill', 'launch', 'kill_node', 'freeze', 'drop_localization'}
+EVENT_KINDS = {'kill', 'launch', 'kill_node', 'freeze', 'drop_localization', 'cut_link'}
 EXPECT_KEYS = {'t', 'roles', 'after', 'until', 'max_slot_error', 'max_tracking_error',
                'robot', 'always', 'reformed_within', 'tolerance', 'detected_within',
                'joined_within'}
@@ -171,10 +171,10 @@ def _parse_events(source, events, robots):
         kind = kinds[0]
         target = e[kind]
         t = number(source, key + '.t', e['t'])
-        if kind == 'drop_localization':
-            check_keys(source, key + '.drop_localization', target, {'robot', 'for'})
+        if kind in ('drop_localization', 'cut_link'):
+            check_keys(source, key + '.' + kind, target, {'robot', 'for'})
             robot = target.get('robot')
-            number(source, key + '.drop_localization.for', target.get('for'), positive=True)
+            number(source, key + '.%s.for' % kind, target.get('for'), positive=True)
         elif kind == 'kill_node':
             if not (isinstance(target, str) and target.startswith('/')):
                 fail(source, key + '.kill_node', 'expected a node name, got %r' % (target,),

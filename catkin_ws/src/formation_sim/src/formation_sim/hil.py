@@ -20,6 +20,7 @@ class Emulators:
         self.profile = profile
         clamp = int(round(profile.wheel_clamp / self.per_step))
         self.servers = {}
+        self.cut_until = {}              # robot -> simulated time its link fault ends [s]
         try:
             for k, name in enumerate(robots):
                 self.servers[name] = EmulatorServer(
@@ -43,8 +44,25 @@ class Emulators:
         s = self.servers.get(robot)
         return s is not None and s.connected
 
+    def cut_link(self, robot, t, duration):
+        """The link fault from simulated time ``t`` for ``duration`` [s] (<= 0: until
+        restored with ``restore_link``): the robot's emulator serves no client. Returns the
+        end time."""
+        until = t + duration if duration > 0 else float('inf')
+        self.cut_until[robot] = until
+        self.servers[robot].set_offline(True)
+        return until
+
+    def restore_link(self, robot):
+        self.cut_until.pop(robot, None)
+        self.servers[robot].set_offline(False)
+
     def advance(self, t):
-        """Simulated time is ``t`` [s]: motors turn, reply cycles go out when due."""
+        """Simulated time is ``t`` [s]: link faults end when due, motors turn, reply cycles
+        go out when due."""
+        for robot, until in list(self.cut_until.items()):
+            if t >= until:
+                self.restore_link(robot)
         for s in self.servers.values():
             s.advance(t)
 

@@ -25,7 +25,7 @@ COLOURS = ['tab:orange', 'tab:blue', 'tab:green', 'tab:purple', 'tab:red', 'tab:
 
 
 EVENT_MARKERS = {'kill': ('X', 'failed'), 'freeze': ('X', 'frozen'), 'launch': ('^', 'rejoined'),
-                 'drop_localization': ('v', 'lost pose')}
+                 'drop_localization': ('v', 'lost pose'), 'cut_link': ('v', 'link cut')}
 
 # every legend: outside its axes, to the right, top-aligned (tight_layout makes room for it)
 LEGEND = dict(loc='upper left', bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)

@@ -20,6 +20,7 @@ import xmlrpc.client
 import rosgraph
 import rosnode
 import rospy
+from diagnostic_msgs.msg import DiagnosticStatus
 from std_msgs.msg import Float64
 from std_srvs.srv import Empty
 
@@ -281,14 +282,18 @@ class Runner:
             self.launch_robot(e)
         elif e.kind == 'freeze':
             rospy.ServiceProxy('/sim/freeze', RobotFault)(e.target, True, 0.0)
-        elif e.kind == 'drop_localization':
-            rospy.ServiceProxy('/sim/drop_localization', RobotFault)(
+        elif e.kind in ('drop_localization', 'cut_link'):
+            answer = rospy.ServiceProxy('/sim/' + e.kind, RobotFault)(
                 e.target['robot'], True, float(e.target['for']))
+            if not answer.ok:
+                raise RuntimeError('event %s at t = %g: %s' % (e.kind, e.t, answer.message))
 
     def launch_robot(self, e):
         """A failed robot back (robot.launch), waited for until the role manager takes it."""
         with self.lock:
             self.beats.pop(e.target, None)
+        driver = '/%s/epuck2_driver' % e.target
+        old_driver = node_uri(driver)
         self.start(['roslaunch', ROBOT_LAUNCH, 'robot:=' + e.target, 'sim:=' + self.sim,
                     'scenario:=' + self.scn.source], 'launch_%s_%g' % (e.target, e.t))
         # Up means: it heartbeats on the current simulated time, i.e. it receives /clock
@@ -298,12 +303,28 @@ class Runner:
                   'a heartbeat from %s at t = %g s' % (e.target, e.t))
         self.wait(lambda: self.robot_connected(e.target), 30,
                   '%s/controller to connect to the simulator and the recorder' % e.target)
+        if self.sim == 'hil':       # the new driver has replaced the old one and is linked
+            self.wait(lambda: node_uri(driver) not in (None, old_driver), 60,
+                      'the new %s to register' % driver)
+            self.wait_driver_linked(e.target, node_uri(driver))
         try:
             self.wait(lambda: self.acting(e.target), JOIN_WAIT,
                       'the role manager to take %s back' % e.target)
         except RuntimeError as err:       # the checks judge it (the team is still up)
             self.check_alive()
             self.log('%s; simulated time runs on' % err)
+
+    def wait_driver_linked(self, robot, uri):
+        """Until the driver at ``uri`` reports its link up on ``driver/status``."""
+        got = []
+        sub = rospy.Subscriber('/%s/driver/status' % robot, DiagnosticStatus, got.append,
+                               queue_size=20)
+        try:
+            self.wait(lambda: any(m.level == DiagnosticStatus.OK and
+                                  ('node', uri) in [(v.key, v.value) for v in m.values]
+                                  for m in list(got)), 60, 'the new driver of %s to link' % robot)
+        finally:
+            sub.unregister()
 
     def live(self):
         """What the runner received beside the bag (``report.Live``)."""
