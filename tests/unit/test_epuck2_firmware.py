@@ -261,8 +261,15 @@ def connect(server, clients):
 
 
 def start_streaming(server, client, raw):
+    """Send the first command; the emulator answers it at once (the firmware does within one
+    loop cycle; at once, so that a client linking while the host's time is held hears it).
+    Returns that first reply."""
     client.sendall(raw)
     assert wait_until(lambda: server.firmware.streaming)
+    request = raw[1]
+    n = (1 + 38400 if request & 1 else 0) + (SENSOR_PACKET if request & 2 else 0) \
+        + (1 if not request & 3 else 0)
+    return recv_exact(client, n)
 
 
 def test_server_silent_until_the_first_valid_command(servers, clients):
@@ -277,9 +284,10 @@ def test_server_silent_until_the_first_valid_command(servers, clients):
     assert nothing_arrives(c, 0.03)
     c.sendall(cmd()[10:])
     assert wait_until(lambda: server.firmware.streaming)
-    server.advance(0.3)
-    packet = recv_exact(c, SENSOR_PACKET)
+    packet = recv_exact(c, SENSOR_PACKET)           # the answer to the first command, at once
     assert packet[0] == 0x02
+    server.advance(0.3)
+    assert recv_exact(c, SENSOR_PACKET)[0] == 0x02  # then the stream
 
 
 def test_server_one_reply_per_advance_whose_period_passed(servers, clients):
@@ -295,7 +303,7 @@ def test_server_one_reply_per_advance_whose_period_passed(servers, clients):
     server.advance(1.5)                             # far behind: still one cycle only
     assert recv_exact(c, SENSOR_PACKET)[0] == 0x02
     assert nothing_arrives(c)
-    assert server.sent == 3
+    assert server.sent == 4                         # with the answer to the first command
     # the motors turned with the host's clock: 0.5 s x 500 steps/s since the first advance
     assert server.firmware.steps[0] == pytest.approx(250.0)
 
