@@ -16,6 +16,8 @@ Rows:
   S4 failure cases (thesis section 4.3): detection latency (last heartbeat of the killed robot
       to the first role table without it) and re-formation time (every follower within 5 cm of
       its slot for 5 s) per event, both in simulated time, from each case's report.json.
+  the e-puck2 driver: benchmarks/driver.py (latency, rates for 4 and 8 robots, watchdog,
+      reconnection, E4 in hil against ideal mode).
 """
 import json
 import os
@@ -29,6 +31,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', 'tests'))
 from harness import RosEnv  # noqa: E402
+from driver import bench_driver  # noqa: E402
 
 ROWS = []
 
@@ -221,6 +224,7 @@ def bench_ros():
         row('Ctrl-C to roslaunch exit, 6 robots', '%.1f' % took, 's',
             'SIGINT to roslaunch, team.launch robots:=6; %s' % (
                 'no escalation' if clean else 'roslaunch ESCALATED to SIGTERM/SIGKILL'))
+        bench_driver(env, row, quick='--quick' in sys.argv)
     finally:
         env.shutdown()
 
@@ -257,10 +261,27 @@ def bench_s4_failures():
                 ('goal <= 15 s' if event.startswith('kill') else 'rejoin from where it stopped'))
 
 
+def bench_driver_only():
+    tmp = tempfile.mkdtemp(prefix='fc_bench_')
+    env = RosEnv(tmp, 'bench')
+    env.start_master()
+    os.environ.update({k: env.env[k] for k in ('ROS_MASTER_URI', 'ROS_HOME', 'ROS_LOG_DIR',
+                                                'ROS_IP')})
+    import rospy
+    rospy.init_node('bench', disable_signals=True)
+    try:
+        bench_driver(env, row, quick='--quick' in sys.argv)
+    finally:
+        env.shutdown()
+
+
 def main():
     print('Benchmarks on %d cores (%s)' % (os.cpu_count(), ' '.join(os.uname()[2:3])))
     print('  %-44s %12s %-8s %s' % ('what', 'value', 'unit', 'conditions'))
     bench_pure()
+    if '--driver' in sys.argv:          # the driver's rows alone
+        bench_driver_only()
+        return
     bench_ros()
     if '--quick' not in sys.argv:
         bench_s4()

@@ -17,15 +17,15 @@
   <arg name="checked" default="false" doc="true when the includer (team.launch) has already run the check"/>
 
   <!-- simulated time only when the simulator runs -->
-  <param name="/use_sim_time" value="$(eval sim != 'false')"/>
+  <param name="/use_sim_time" value="$(eval str(sim).lower() != 'false')"/>
   <!-- a robot brought back by hand: the same check as team.launch (unknown robot, bad file,
        missing mode), before any node starts -->
   <param unless="$(arg checked)" name="/team/config_$(arg robot)" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)'"/>
   <group ns="$(arg robot)">
     <!-- the driver's parameters (address, port, the profile's wheel geometry) from the team's
          files, loaded as its private namespace: launch_modes.driver_params -->
-    <param if="$(eval sim != 'true')" name="epuck2_driver" type="yaml" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)' --driver"/>
-    <node if="$(eval sim != 'true')" pkg="epuck2_driver" type="epuck2_driver" name="epuck2_driver"
+    <param if="$(eval str(sim).lower() != 'true')" name="epuck2_driver" type="yaml" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)' --driver"/>
+    <node if="$(eval str(sim).lower() != 'true')" pkg="epuck2_driver" type="epuck2_driver" name="epuck2_driver"
           output="log" machine="$(arg machine)"/>
     <node pkg="formation_control" type="controller" name="controller" output="log"
           machine="$(arg machine)">
@@ -38,7 +38,7 @@
       <param name="static_roles" value="$(arg static_roles)"/>
       <!-- [s wall] wait for a tick's inputs still owed (README "Tick order"); with the
            simulator only: a real team's time does not stop while we wait -->
-      <param name="input_wait" value="$(eval 0.5 if sim != 'false' else 0.0)"/>
+      <param name="input_wait" value="$(eval 0.5 if str(sim).lower() != 'false' else 0.0)"/>
     </node>
   </group>
 </launch>

@@ -20,13 +20,15 @@
   <arg name="role_manager" default="true" doc="false: static roles from the join order"/>
   <arg name="sync" default="true" doc="lockstep: simulated time waits for the controllers' answers and the role manager (no false failures when the computer cannot keep up with speedup; false: free-running clock)"/>
 
-  <!-- simulated time only when the simulator runs (sim true or hil); wall time on real robots -->
-  <param name="/use_sim_time" value="$(eval sim != 'false')"/>
+  <!-- simulated time only when the simulator runs (sim true or hil); wall time on real robots.
+       (In $(eval), roslaunch turns an arg "true"/"false" into a Python bool: hence str().lower()
+       wherever sim, which may also be "hil", is compared.) -->
+  <param name="/use_sim_time" value="$(eval str(sim).lower() != 'false')"/>
   <!-- Checked while roslaunch reads this file, before any node starts: a bad scenario, roster,
        formation or mode stops roslaunch (non-zero exit) with the file, the key and the fix. -->
   <param name="/team/config" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)'"/>
 
-  <node if="$(eval sim != 'false')" pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
+  <node if="$(eval str(sim).lower() != 'false')" pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="robots" value="$(arg robots)"/>
     <param name="roster" value="$(arg roster)"/>
@@ -39,8 +41,8 @@
     <param name="sync" value="$(arg sync)"/>
     <!-- driver/status: the simulator's (always OK) only where no driver publishes it; in hil
          the robots' bodies move from what their firmware emulators receive -->
-    <param name="driver_status" value="$(eval sim == 'true')"/>
-    <param name="hil" value="$(eval sim == 'hil')"/>
+    <param name="driver_status" value="$(eval str(sim).lower() == 'true')"/>
+    <param name="hil" value="$(eval str(sim).lower() == 'hil')"/>
     <!-- time starts when every robot is up (unless a runner holds and resumes it) -->
     <param name="wait_for_team" value="$(eval 0 if start_paused else 60)"/>
   </node>

@@ -144,7 +144,6 @@ class Robot0:
         self.cmd = rospy.Publisher(NS + '/mobile_base/cmd_vel', Twist, queue_size=10)
         self.led = rospy.Publisher(NS + '/mobile_base/cmd_led', UInt8MultiArray, queue_size=10)
         self.rgb = rospy.Publisher(NS + '/mobile_base/rgb_leds', UInt8MultiArray, queue_size=10)
-        self.stream = None
         self._stop = threading.Event()
         self._thread = None
 
@@ -230,11 +229,16 @@ def level_is(rec, level, text=None):
     return check
 
 
+def died(proc):
+    """How a driver that should be running ended (an exit code -15: a SIGTERM from outside)."""
+    return 'the driver exited with %s:\n%s' % (proc.popen.poll(), proc.output())
+
+
 def start_linked(driver, emu, robot=None, **params):
     """The driver linked to ``emu`` (its first command arrived: the stream runs)."""
     proc = driver(emu.port, **params)
     wait_until(lambda: emu.commands() or not proc.alive(), START, what='the first command')
-    assert proc.alive(), proc.output()
+    assert proc.alive(), died(proc)
     if robot is not None:
         robot.connected()
     return proc
@@ -331,7 +335,7 @@ def test_non_finite_command_stops_the_wheels_with_a_warning(driver, emulator, ro
     robot0.send(0.1, 0.0)
     left, right = wait_speeds(emulator, lambda l, r: l > 0 and r > 0, 'driving again')
     assert abs(left - 776.4) <= 1.0 and abs(right - 776.4) <= 1.0, (left, right)
-    assert proc.alive()
+    assert proc.alive(), died(proc)
 
 
 # -- 4. the stop packet -----------------------------------------------------------------------
@@ -345,7 +349,7 @@ def test_stop_packet_before_the_link_closes(ros, driver, emulator, robot0, how):
     if how == 'rosnode kill':
         out = subprocess.run(['rosnode', 'kill', NODE], env=ros.env, capture_output=True,
                              timeout=60)
-        assert out.returncode == 0, out
+        assert out.returncode == 0, (out, died(proc) if not proc.alive() else proc.output())
     else:
         os.killpg(proc.popen.pid, getattr(signal, how))
     try:
@@ -378,7 +382,7 @@ def test_link_lost_and_back_on_the_same_port(driver, emulators, status, odom):
     s = latest(status)
     assert values(s)['link'] == 'down' and s.hardware_id == '127.0.0.1:%d' % port, s
     time.sleep(1.5)                     # several failed attempts (connection refused)
-    assert proc.alive(), proc.output()
+    assert proc.alive(), died(proc)
     assert latest(status).level == DiagnosticStatus.ERROR
     second = emulators(port)            # SO_REUSEADDR: the same port again
     # catches a driver that gives up after some attempts (as GCtronic's exits after 3)
@@ -396,7 +400,7 @@ def test_driver_started_before_the_robot_links_when_it_appears(driver, emulators
     wait_until(level_is(status, DiagnosticStatus.ERROR, '127.0.0.1:%d' % port), START,
                what='status ERROR naming the address')
     time.sleep(2.0)                     # retrying all along
-    assert proc.alive(), proc.output()
+    assert proc.alive(), died(proc)
     assert odom.snapshot() == []
     emu = emulators(port)
     wait_until(level_is(status, DiagnosticStatus.OK), WAIT, what='status OK once it listens')
@@ -514,7 +518,7 @@ def test_corrupted_stream_is_skipped_and_counted(bad_peer, driver, status, odom)
     assert s.level == DiagnosticStatus.OK, s              # the link stayed up
     assert v['last_stream_error'], v
     assert int(v['connects']) == 1, v                     # no reconnection for bad bytes
-    assert proc.alive(), proc.output()
+    assert proc.alive(), died(proc)
     cmd = protocol.decode_command(bytes(bad_peer.received[:protocol.COMMAND_LEN]))
     assert cmd.request == protocol.REQUEST_SENSORS
 
@@ -595,7 +599,7 @@ def test_leds_and_rgb_leds(driver, emulator, robot0):
     assert emulator.firmware.command.rgb == rgb
     assert len(emulator.commands()) == n                  # nothing sent for either
     assert 'Traceback' not in proc.output(), proc.output()
-    assert proc.alive()
+    assert proc.alive(), died(proc)
 
 
 # -- 9. required parameters -------------------------------------------------------------------

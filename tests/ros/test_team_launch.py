@@ -99,10 +99,12 @@ def roslaunch(ros, launch, *args, dump=False):
 
 
 @pytest.mark.parametrize('launch, args, line', [
-    ('team.launch', ['sim:=hil'], 'team.launch: sim:=hil runs every robot through its e-puck2 '
-     'driver (package epuck2_driver), which is not in this workspace yet'),
-    ('team.launch', ['sim:=false', 'localization:=camera'], 'team.launch: sim:=false runs every '
-     'robot through its e-puck2 driver'),
+    ('team.launch', ['sim:=hil'], "team.launch: sim:=hil runs e-puck2 drivers, but the robot "
+     "profile is 'generic'. Fix: profile: epuck2 in the scenario, or sim:=true"),
+    ('team.launch', ['sim:=false', 'scenario:=e4_leader_failure'], 'team.launch: sim:=false with '
+     'localization ideal: without the simulator only the overhead camera gives poses'),
+    ('team.launch', ['sim:=false', 'localization:=camera', 'scenario:=e4_leader_failure'],
+     'team.launch: localization:=camera: needs the overhead AprilTag localization'),
     ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'camera.yaml')],
      'camera.yaml: localization: camera: needs the overhead AprilTag localization'),
     ('robot.launch', ['robot:=robot9'], 'team.launch: robot:=robot9: not in the team robot0 '

@@ -1,8 +1,11 @@
 """Sim, hil or real as a launch choice (formation_control.launch_modes): what each runs and
 which choices stop the launch with a fix."""
 import pytest
+import yaml
 
-from formation_control.launch_modes import LaunchModeError, resolve_modes
+from formation_control.launch_modes import LaunchModeError, Modes, driver_params, resolve_modes
+from formation_control.profiles import get_profile
+from formation_control.roster import load_roster
 
 
 def everything(_package):
@@ -51,3 +54,55 @@ def test_unknown_or_impossible_choices_are_refused(sim, loc, words):
     with pytest.raises(LaunchModeError) as e:
         resolve_modes(sim, loc, 'ideal', installed=everything)
     assert words in str(e.value)
+
+
+# -- the e-puck2 driver's parameters (driver_params) ----------------------------------------
+EPUCK2 = get_profile('epuck2')
+GEOMETRY = dict(wheel_radius=0.0205, axle=0.053, steps_per_rev=1000, speed_clamp=1100)
+
+
+@pytest.fixture
+def roster(tmp_path):
+    path = tmp_path / 'lab.yaml'
+    path.write_text(yaml.safe_dump({
+        'robots': [{'name': 'robot0', 'tag_id': 0, 'address': '192.168.1.10', 'port': 1001}],
+        'tag_size': 0.04, 'tag_height': 0.05}))
+    return load_roster(str(path))
+
+
+def test_hil_drives_the_simulators_emulator_with_the_profiles_geometry():
+    params = driver_params(Modes('hil', 'ideal'), 'robot3', EPUCK2)
+    assert params == dict(GEOMETRY, epuck2_address='127.0.0.1',
+                          port_param='/sim/emulators/robot3')
+    assert params['wheel_radius'] == pytest.approx(0.0205, abs=1e-12)
+    assert isinstance(params['steps_per_rev'], int) and isinstance(params['speed_clamp'], int)
+
+
+def test_real_robots_take_the_rosters_address_and_port(roster):
+    params = driver_params(Modes('false', 'camera'), 'robot0', EPUCK2, roster)
+    assert params == dict(GEOMETRY, epuck2_address='192.168.1.10', port=1001)
+    assert 'port_param' not in params
+
+
+def test_real_robots_without_a_roster_are_refused_with_the_fix():
+    with pytest.raises(LaunchModeError) as e:
+        driver_params(Modes('false', 'camera'), 'robot0', EPUCK2)
+    msg = str(e.value)
+    assert 'sim:=false drives the real robots' in msg and 'none given' in msg
+    assert 'Fix: give roster:=FILE with {name: robot0, tag_id, address, port}' in msg
+
+
+def test_a_robot_missing_from_the_roster_is_refused_with_the_fix(roster):
+    with pytest.raises(LaunchModeError) as e:
+        driver_params(Modes('false', 'camera'), 'robot1', EPUCK2, roster, source='lab.yaml')
+    msg = str(e.value)
+    assert 'lab.yaml has no robot robot1' in msg and 'Fix: ' in msg
+
+
+@pytest.mark.parametrize('sim', ['hil', 'false'])
+def test_a_profile_without_steppers_cannot_be_driven(roster, sim):
+    with pytest.raises(LaunchModeError) as e:
+        driver_params(Modes(sim, 'camera'), 'robot0', get_profile('generic'), roster)
+    msg = str(e.value)
+    assert "sim:=%s runs e-puck2 drivers, but the robot profile is 'generic'" % sim in msg
+    assert 'Fix: profile: epuck2 in the scenario, or sim:=true' in msg

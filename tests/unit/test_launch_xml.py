@@ -1,8 +1,11 @@
 """The bring-up's launch XML: roster machines, one robot.launch include per robot in join order."""
+import os
 import xml.etree.ElementTree as ET
 
 from formation_control.launch_xml import launch_arg, team_launch_xml
 from formation_control.roster import Machine, Roster, RosterRobot
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 ROBOT_LAUNCH = '/home/lab/checkout/launch/robot.launch'
 ARGS = {'scenario': '/s/s4.yaml', 'robots': '', 'roster': '/r/roster.yaml', 'formations': '',
@@ -82,3 +85,38 @@ def test_args_are_quoted_safely():
 def test_launch_arg():
     assert [launch_arg(v) for v in (True, False, None, 'hil', '', 3)] == [
         'true', 'false', '', 'hil', '', '3']
+
+
+def eval_expressions(text):
+    """The expressions of every $(eval ...) in ``text`` (parentheses balanced)."""
+    out, start = [], text.find('$(eval ')
+    while start >= 0:
+        i, depth = start + 2, 1
+        while depth:
+            depth += {'(': 1, ')': -1}.get(text[i], 0)
+            i += 1
+        out.append(text[start + len('$(eval '):i - 1])
+        start = text.find('$(eval ', i)
+    return out
+
+
+def test_every_eval_of_sim_in_the_launch_files_means_what_it_says():
+    """roslaunch hands an arg "true" or "false" to $(eval) as a Python bool, so ``sim !=
+    'false'`` was true for sim:=false (simulated time and the simulator on real robots) and
+    ``sim == 'true'`` false for sim:=true (no driver status from the simulator). Every $(eval)
+    of the launch files that reads ``sim`` must give, through roslaunch, what the same
+    expression gives on the plain string."""
+    from roslaunch.substitution_args import resolve_args
+    launch_dir = os.path.join(ROOT, 'launch')
+    found = 0
+    for name in sorted(os.listdir(launch_dir)):
+        with open(os.path.join(launch_dir, name)) as f:
+            text = f.read()
+        for expr in eval_expressions(text):
+            if 'sim' not in expr.replace('sim_time', ''):
+                continue
+            found += 1
+            for sim in ('true', 'hil', 'false'):
+                got = resolve_args('$(eval %s)' % expr, context={'arg': {'sim': sim}})
+                assert got == str(eval(expr, {}, {'sim': sim})), (name, expr, sim, got)
+    assert found >= 8

@@ -11,6 +11,7 @@ from formation_control.membership import (ALL_SILENT, OK, FailureDetector, Heard
 from formation_control.roles import RoleAssigner
 
 NO_POSE = 1                    # formation_control/Heartbeat.NO_POSE
+NO_DRIVER = 2                  # formation_control/Heartbeat.NO_DRIVER
 ROSTER = ['robot0', 'robot1', 'robot2', 'robot3']
 TIMEOUT = 0.25                 # [s] exact in binary, as are the times below: exact boundaries
 
@@ -170,6 +171,21 @@ def test_a_fresh_start_waits_for_every_roster_robot():
     assert not m.should_start(1.0)               # robot2 not heard yet, not listening
     beat_all(m, 1.0, robots=['robot2'])
     assert m.should_start(1.0)
+
+
+def test_a_fresh_start_waits_for_a_robot_that_is_not_healthy_yet():
+    """A robot whose driver has not linked (NO_DRIVER) holds the fresh start until it is OK."""
+    m = manager()
+    beat_all(m, 1.0, robots=['robot0', 'robot1', 'robot3'])
+    m.detector.heartbeat('robot2', 1.0, -1, 0, NO_DRIVER, 1.0)
+    assert not m.fresh() and not m.should_start(1.0)
+    beat_all(m, 1.0625, robots=ROSTER[:2] + ROSTER[3:])
+    m.detector.heartbeat('robot2', 1.0625, -1, 0, NO_DRIVER, 1.0625)
+    assert not m.should_start(1.0625)              # still not linked: still waiting
+    m.detector.heartbeat('robot2', 1.125, -1, 0, OK, 1.125)
+    assert m.fresh() and m.should_start(1.125)     # at once, not a timeout later
+    table, _ = m.start(1.125)
+    assert list(table.slots) == ROSTER and table.epoch == 1
 
 
 def test_a_fresh_start_assigns_at_once_in_roster_order():

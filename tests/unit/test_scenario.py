@@ -93,3 +93,35 @@ def test_robot_count_override():
     s = team.with_robot_count(sc.load('s4_nominal'), 6)
     assert s.robots == ['robot%d' % i for i in range(6)]
     assert len({tuple(round(v, 6) for v in s.initial_pose(r)[:2]) for r in s.robots}) == 6
+
+
+# -- the link and localization faults -----------------------------------------------------------
+THREE = dict(GOOD, robots=['robot0', 'robot1', 'robot2'])
+
+
+@pytest.mark.parametrize('kind', ['cut_link', 'drop_localization'])
+def test_a_robot_fault_for_a_duration_parses(kind):
+    s = sc.parse(dict(THREE, events=[{'t': 60, kind: {'robot': 'robot2', 'for': 3}},
+                                     {'t': 5, 'kill': 'robot0'}]))
+    assert [(e.t, e.kind) for e in s.events] == [(5.0, 'kill'), (60.0, kind)]   # in time order
+    assert s.events[1].target == {'robot': 'robot2', 'for': 3}
+
+
+@pytest.mark.parametrize('kind', ['cut_link', 'drop_localization'])
+@pytest.mark.parametrize('target, words', [
+    ({'robot': 'robot2'}, ["events[0].%s", "missing field 'for'"]),
+    ({'robot': 'robot2', 'for': -3}, ['events[0].%s.for', 'must be > 0, got -3']),
+    ({'robot': 'robot2', 'for': 0}, ['events[0].%s.for', 'must be > 0, got 0']),
+    ({'robot': 'robot2', 'for': 'long'}, ['events[0].%s.for', "expected a number, got 'long'"]),
+    ({'robot': 'robot7', 'for': 3}, ['events[0].%s', "unknown robot 'robot7'", 'robot2']),
+    ({'for': 3}, ['events[0].%s', "missing field 'robot'"]),
+    ({'robot': 'robot2', 'for': 3, 'until': 9}, ['events[0].%s.until', 'unknown key']),
+    ('robot2', ['events[0].%s', 'expected a mapping']),
+])
+def test_a_bad_robot_fault_is_refused_naming_the_key(kind, target, words):
+    with pytest.raises(sc.ScenarioError) as e:
+        sc.parse(dict(THREE, events=[{'t': 60, kind: target}]), source='f.yaml')
+    msg = str(e.value)
+    assert msg.startswith('f.yaml: ') and 'Fix: ' in msg
+    for w in words:
+        assert (w % kind if '%s' in w else w) in msg

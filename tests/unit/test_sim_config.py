@@ -133,3 +133,32 @@ def test_make_world_builds_the_configured_physics(scn):
     assert w.pose[1].tolist() == pytest.approx([1.0, 2.0, math.pi / 2])
     assert [(o.x, o.y, o.r) for o in w.obstacles] == [(1.0, 1.0, 0.2)]
     assert w.bounds == (-5.0, -5.0, 5.0, 5.0) and w.accel_limit == 2.0
+
+
+# -- hardware in the loop (~hil) ------------------------------------------------------------
+def test_hil_leaves_the_watchdog_and_the_driver_status_to_the_drivers():
+    e4 = sc.load('e4_leader_failure')           # profile epuck2
+    c = config(e4)
+    assert (c.hil, c.cmd_timeout, c.driver_status) == (False, 0.5, True)
+    c = config(e4, hil=True)
+    assert (c.hil, c.cmd_timeout, c.driver_status) == (True, None, False)
+    assert c.profile.name == 'epuck2' and c.robots == ['robot0', 'robot1', 'robot2', 'robot3']
+    c = config(e4, hil='true', watchdog=True, driver_status=True)   # as a launch file gives it
+    assert (c.hil, c.cmd_timeout, c.driver_status) == (True, None, False)
+    assert config(e4, hil='false').hil is False
+    assert config(e4, hil='').hil is False      # '' = not given
+
+
+@pytest.mark.parametrize('scenario, given', [('s4_nominal', {}),
+                                             ('e4_leader_failure', {'profile': 'generic'})])
+def test_hil_with_a_profile_the_emulators_cannot_speak_is_refused(scenario, given):
+    with pytest.raises(ValueError) as e:
+        config(sc.load(scenario), hil=True, **given)
+    msg = str(e.value)
+    assert msg.startswith('~hil: ') and "the robot profile is 'generic'" in msg
+    assert 'Fix: profile: epuck2 in the scenario, or sim:=true' in msg
+
+
+def test_hil_is_a_flag():
+    with pytest.raises(ValueError, match='~hil: expected true or false'):
+        config(sc.load('e4_leader_failure'), hil='sometimes')

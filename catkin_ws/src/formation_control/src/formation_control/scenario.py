@@ -172,7 +172,7 @@ def _parse_events(source, events, robots):
         target = e[kind]
         t = number(source, key + '.t', e['t'])
         if kind in ('drop_localization', 'cut_link'):
-            check_keys(source, key + '.' + kind, target, {'robot', 'for'})
+            check_keys(source, key + '.' + kind, target, {'robot', 'for'}, ('robot', 'for'))
             robot = target.get('robot')
             number(source, key + '.%s.for' % kind, target.get('for'), positive=True)
         elif kind == 'kill_node':
