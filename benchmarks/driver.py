@@ -3,8 +3,8 @@ node against emulators over loopback TCP, wall time (no simulator), and the E4 r
 ideal mode. Called from benchmarks/run.py with its ``row`` and ``RosEnv``.
 
 Rows:
-  cmd_vel -> packet latency: from publishing a Twist in this process to the command's arrival at
-      an emulator in this process (median, p99), commands at 50 Hz;
+  cmd_vel -> packet latency: from publishing a Twist in this process (synchronous publisher) to
+      the command's arrival at an emulator in this process (median, p99), commands at 50 Hz;
   sustained rates: 4 and 8 robots, one driver each, against ``rosrun epuck2_driver emulator``
       (paced like the firmware, 50 Hz), commands at 50 Hz per robot: the slowest robot's sensor
       and command rates (the drivers' driver/status), and the sensor packets' lag growth
@@ -68,7 +68,9 @@ def bench_latency(env, row):
     from geometry_msgs.msg import Twist
     emu = Arrivals()
     p = driver(env, 'lat0', emu.server.port, 'drv_latency')
-    pub = rospy.Publisher('/lat0/mobile_base/cmd_vel', Twist, queue_size=1, tcp_nodelay=True)
+    # synchronous (queue_size=None): the bytes are on the socket when publish returns, so the
+    # figure is the transport and the driver, not a queued publisher's thread hand-off
+    pub = rospy.Publisher('/lat0/mobile_base/cmd_vel', Twist, queue_size=None, tcp_nodelay=True)
     wait(lambda: pub.get_num_connections() > 0 and emu.server.connected, 30)
     time.sleep(0.5)
     lat = []
@@ -85,7 +87,8 @@ def bench_latency(env, row):
     emu.close()
     med, p99 = 1e3 * statistics.median(lat), 1e3 * percentile(lat, 0.99)
     row('driver: cmd_vel -> packet latency', '%.2f / %.2f' % (med, p99), 'ms',
-        'median / p99, loopback, %d commands at 50 Hz; goal <= 0.5 / 2 ms: %s' % (
+        'median / p99, loopback, synchronous publisher, %d commands at 50 Hz; '
+        'goal <= 0.5 / 2 ms: %s' % (
             len(lat), 'met' if med <= 0.5 and p99 <= 2.0 else 'NOT met'))
 
 
