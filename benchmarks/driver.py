@@ -14,6 +14,7 @@ Rows:
   E4 in hil: the real-time factor of e4_leader_failure in hil against ideal mode, in one run.
 """
 import json
+import warnings
 import os
 import statistics
 import subprocess
@@ -22,6 +23,8 @@ import threading
 import time
 
 GEOMETRY = ['_wheel_radius:=0.0205', '_axle:=0.053']
+# queue_size=None is rospy's synchronous publisher, on purpose (rospy warns as if it were unset)
+warnings.filterwarnings('ignore', 'The publisher should be created with an explicit')
 
 
 def driver(env, robot, port, name, extra=()):
@@ -87,9 +90,8 @@ def bench_latency(env, row):
     emu.close()
     med, p99 = 1e3 * statistics.median(lat), 1e3 * percentile(lat, 0.99)
     row('driver: cmd_vel -> packet latency', '%.2f / %.2f' % (med, p99), 'ms',
-        'median / p99, loopback, synchronous publisher, %d commands at 50 Hz; '
-        'goal <= 0.5 / 2 ms: %s' % (
-            len(lat), 'met' if med <= 0.5 and p99 <= 2.0 else 'NOT met'))
+        'median / p99, loopback, synchronous publisher, %d commands at 50 Hz' % len(lat),
+        '<= 0.5 / 2', med <= 0.5 and p99 <= 2.0)
 
 
 def bench_rates(env, row, n, window=10.0):
@@ -142,10 +144,10 @@ def bench_rates(env, row, n, window=10.0):
         p.stop()
     emu.stop()
     row('driver: %d robots, slowest sensor / cmd rate' % n, '%.1f / %.1f' % (sensor, cmd), 'Hz',
-        'emulators paced at 50 Hz, commands 50 Hz; goal ~50 Hz each: %s' % (
-            'met' if sensor >= 45 and cmd >= 45 else 'NOT met'))
+        'emulators paced at 50 Hz, commands 50 Hz', '>= 45 / 45', sensor >= 45 and cmd >= 45)
     row('driver: %d robots, odom rate 1st / 2nd half' % n, '%.1f / %.1f' % (first, second), 'Hz',
-        'slowest robot, %g s window: no growing lag when equal' % window)
+        'slowest robot, %g s window: no growing lag when equal' % window,
+        '2nd >= 0.95 x 1st', first > 0 and second >= 0.95 * first)
 
 
 def bench_watchdog(env, row, repeats=5):
@@ -172,9 +174,10 @@ def bench_watchdog(env, row, repeats=5):
     p.stop()
     emu.close()
     worst = max(took) if took else float('nan')
-    row('driver: last cmd_vel -> wheels at zero', '%.3f / %.3f' % (statistics.median(took), worst),
-        's', 'median / max of %d, cmd_timeout 0.5 s; goal <= 0.55 s: %s' % (
-            len(took), 'met' if worst <= 0.55 else 'NOT met'))
+    row('driver: last cmd_vel -> wheels at zero', '%.3f / %.3f' % (
+        statistics.median(took) if took else float('nan'), worst),
+        's', 'median / max of %d, cmd_timeout 0.5 s' % len(took), 'max <= 0.55',
+        worst <= 0.55)
 
 
 def bench_reconnect(env, row, repeats=5):
@@ -199,9 +202,9 @@ def bench_reconnect(env, row, repeats=5):
     p.stop()
     emu.close()
     worst = max(took) if took else float('nan')
-    row('driver: emulator back -> first packet', '%.3f / %.3f' % (statistics.median(took), worst),
-        's', 'median / max of %d (backoff up to 0.5 s); goal <= 1 s: %s' % (
-            len(took), 'met' if worst <= 1.0 else 'NOT met'))
+    row('driver: emulator back -> first packet', '%.3f / %.3f' % (
+        statistics.median(took) if took else float('nan'), worst),
+        's', 'median / max of %d (backoff up to 0.5 s)' % len(took), 'max <= 1', worst <= 1.0)
 
 
 def bench_e4_hil(row):
@@ -217,12 +220,17 @@ def bench_e4_hil(row):
     (ideal, ok_i), (hil, ok_h) = rtf['true'], rtf['hil']
     counted = ok_i and ok_h
     row('E4 run RTF, hil / ideal', '%.1fx / %.1fx' % (hil, ideal), '',
-        'ratio %.2f; goal >= 0.5: %s' % (hil / ideal, (
-            'met' if hil / ideal >= 0.5 else 'NOT met') if counted else
-            'not counted (a run failed: ideal %s, hil %s)' % (ok_i, ok_h)))
+        'ratio %.2f, one run each%s' % (hil / ideal, '' if counted else
+                                         '; a run FAILED (ideal passed %s, hil passed %s): not '
+                                         'counted' % (ok_i, ok_h)),
+        'ratio >= 0.5', hil / ideal >= 0.5 if counted else None)
 
 
 def bench_driver(env, row, quick=False):
+    import rospy
+    # wall time, as on real robots (a team.launch run before leaves /use_sim_time set, and the
+    # drivers started here would wait for a /clock that nobody publishes)
+    rospy.set_param('/use_sim_time', False)
     bench_latency(env, row)
     for n in (4, 8):
         bench_rates(env, row, n)

@@ -36,9 +36,29 @@ from driver import bench_driver  # noqa: E402
 ROWS = []
 
 
-def row(what, value, unit, conditions):
-    ROWS.append((what, value, unit, conditions))
-    print('  %-44s %12s %-8s %s' % (what, value, unit, conditions), flush=True)
+OUT = os.path.join(HERE, '..', 'out', 'bench', 'results.json')
+HEADER = '  %-44s %14s %-5s %-16s %-4s %s' % ('metric', 'value', 'unit', 'goal', 'met',
+                                             'conditions')
+
+
+def row(what, value, unit, conditions, goal='', met=None):
+    """One row of the table. ``met``: True / False against ``goal``, None when the metric has no
+    goal or was not counted (its run failed: said in ``conditions``)."""
+    ROWS.append(dict(metric=what, value=value, unit=unit, goal=goal, met=met,
+                     conditions=conditions))
+    print('  %-44s %14s %-5s %-16s %-4s %s' % (what, value, unit, goal,
+                                               {True: 'yes', False: 'NO', None: '-'}[met],
+                                               conditions), flush=True)
+
+
+def write_results():
+    os.makedirs(os.path.dirname(OUT), exist_ok=True)
+    with open(OUT, 'w') as f:
+        json.dump({'cores': os.cpu_count(), 'rows': ROWS}, f, indent=1)
+    met = [r for r in ROWS if r['met'] is not None]
+    print('%d rows, %d with a goal: %d met, %d NOT met; %s' % (
+        len(ROWS), len(met), sum(r['met'] for r in met), sum(not r['met'] for r in met),
+        os.path.relpath(OUT)))
 
 
 def bench_pure():
@@ -215,7 +235,8 @@ def bench_ros():
         for s in (1, 5, 20, 50):
             got = sim_rtf(env, 4, s, measure=6.0)
             row('speedup requested %g, 4 robots' % s, '%.2fx' % got, '',
-                'achieved/requested = %.2f' % (got / s))
+                'achieved/requested = %.2f; sim alone' % (got / s), '>= 0.95 x requested',
+                got / s >= 0.95)
         for n in (4, 32):
             med, p99 = latency(env, n)
             row('pose -> cmd_vel latency, %d robots' % n, '%.2f / %.2f' % (med, p99), 'ms',
@@ -223,7 +244,8 @@ def bench_ros():
         took, clean = shutdown_time(env, 6)
         row('Ctrl-C to roslaunch exit, 6 robots', '%.1f' % took, 's',
             'SIGINT to roslaunch, team.launch robots:=6; %s' % (
-                'no escalation' if clean else 'roslaunch ESCALATED to SIGTERM/SIGKILL'))
+                'no escalation' if clean else 'roslaunch ESCALATED to SIGTERM/SIGKILL'),
+            '< 15, no escalation', bool(took < 15.0 and clean))
         bench_driver(env, row, quick='--quick' in sys.argv)
     finally:
         env.shutdown()
@@ -231,12 +253,15 @@ def bench_ros():
 
 def bench_s4():
     out = tempfile.mkdtemp(prefix='fc_bench_s4_')
-    subprocess.run(['rosrun', 'formation_sim', 'run_scenario', 's4_nominal', '--out', out,
-                    '--quiet'], check=False, stdout=subprocess.DEVNULL)
+    res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', 's4_nominal', '--out', out,
+                          '--quiet'], check=False, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, 'report.json')) as f:
         rep = json.load(f)
+    passed = res.returncode == 0
     row('S4 4-robot run RTF', '%.1fx' % rep['real_time_factor'], '',
-        '%g s simulated in %.0f s wall, speedup 0' % (rep['duration_s'], rep['wall_time_s']))
+        '%g s simulated in %.0f s wall, speedup 0%s' % (
+            rep['duration_s'], rep['wall_time_s'], '' if passed else '; run FAILED: not counted'),
+        '>= 20x', rep['real_time_factor'] >= 20.0 if passed else None)
 
 
 S4_CASES = ['s4_leader_failure', 's4_fail_role1', 's4_fail_role2', 's4_fail_role3',
@@ -246,19 +271,25 @@ S4_CASES = ['s4_leader_failure', 's4_fail_role1', 's4_fail_role2', 's4_fail_role
 def bench_s4_failures():
     for name in S4_CASES:
         out = tempfile.mkdtemp(prefix='fc_bench_%s_' % name)
-        subprocess.run(['rosrun', 'formation_sim', 'run_scenario', name, '--out', out,
-                        '--quiet'], check=False, stdout=subprocess.DEVNULL)
+        res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', name, '--out', out,
+                              '--quiet'], check=False, stdout=subprocess.DEVNULL)
         with open(os.path.join(out, 'report.json')) as f:
             rep = json.load(f)
+        counted = res.returncode == 0
+        note = '' if counted else '; run FAILED: not counted'
         for event, latency in rep['detection_latency_s'].items():
             row('%s: detection, %s' % (name, event), '%.2f' % latency if latency else 'never',
-                's', 'goal <= 0.3 s; failure_timeout 0.15 s, heartbeats 30 Hz')
+                's', 'failure_timeout 0.15 s, heartbeats 30 Hz' + note, '<= 0.3',
+                (latency is not None and latency <= 0.3) if counted else None)
         for event, t in rep['reformation_time_s'].items():
             alone = name == 's4_fail_2_1_0' and event.endswith('at 340')
+            kill = event.startswith('kill') and not alone
             row('%s: re-formed, %s' % (name, event), '%.1f' % t if t is not None else
                 ('n/a' if alone else 'never'), 's',
-                'robot3 alone: nothing to re-form' if alone else
-                ('goal <= 15 s' if event.startswith('kill') else 'rejoin from where it stopped'))
+                ('robot3 alone: nothing to re-form' if alone else
+                 'after a failure' if kill else 'rejoin from where it stopped') + note,
+                '<= 15' if kill else '', (t is not None and t <= 15.0) if kill and counted
+                else None)
 
 
 def bench_driver_only():
@@ -277,15 +308,18 @@ def bench_driver_only():
 
 def main():
     print('Benchmarks on %d cores (%s)' % (os.cpu_count(), ' '.join(os.uname()[2:3])))
-    print('  %-44s %12s %-8s %s' % ('what', 'value', 'unit', 'conditions'))
-    bench_pure()
-    if '--driver' in sys.argv:          # the driver's rows alone
-        bench_driver_only()
-        return
-    bench_ros()
-    if '--quick' not in sys.argv:
-        bench_s4()
-        bench_s4_failures()
+    print(HEADER)
+    try:
+        bench_pure()
+        if '--driver' in sys.argv:          # the driver's rows alone
+            bench_driver_only()
+            return
+        bench_ros()
+        if '--quick' not in sys.argv:
+            bench_s4()
+            bench_s4_failures()
+    finally:
+        write_results()
 
 
 if __name__ == '__main__':
