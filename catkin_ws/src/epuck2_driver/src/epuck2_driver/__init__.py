@@ -5,6 +5,7 @@ each module):
   wheels       unicycle commands <-> wheel steps (physically correct, curvature-keeping
                saturation at the firmware clamp), odometry from the int16 step counters
   driver_core  the driver without sockets or ROS: commands, watchdog, stream, link state
+  link         the TCP link: connect, read into the core, reconnect with backoff for ever
   firmware     the firmware as a client sees it (the emulator's model)
   emulator     a TCP server speaking the protocol around a Firmware
 

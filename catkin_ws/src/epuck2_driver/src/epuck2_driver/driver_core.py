@@ -11,7 +11,7 @@ Safety the GCtronic driver lacks (reference 3.5, 4):
 * the stop packet (``stop_packet``) for shutdown;
 * the link is declared lost when the robot has sent nothing for ``link_timeout`` in ROS time and
   in wall time alike (simulated time held by the simulator's pause stops the emulator's stream
-  without the link being lost), and reconnection is the node's, with backoff, for ever.
+  without the link being lost), and reconnection is link.Link's, with backoff, for ever.
 """
 from dataclasses import dataclass
 from typing import List
