@@ -66,6 +66,15 @@ def percentile(values, q):
     return values[min(len(values) - 1, int(q * len(values)))] if values else float('nan')
 
 
+def median_max_row(row, what, took, conditions, bound):
+    """A row of durations [s]: median / max of ``took``, the goal max <= ``bound``; not met when
+    nothing was measured."""
+    median = statistics.median(took) if took else float('nan')
+    worst = max(took) if took else float('nan')
+    row(what, '%.3f / %.3f' % (median, worst), 's',
+        'median / max of %d, %s' % (len(took), conditions), 'max <= %g' % bound, worst <= bound)
+
+
 def bench_latency(env, row):
     import rospy
     from geometry_msgs.msg import Twist
@@ -173,11 +182,7 @@ def bench_watchdog(env, row, repeats=5):
     pub.unregister()
     p.stop()
     emu.close()
-    worst = max(took) if took else float('nan')
-    row('driver: last cmd_vel -> wheels at zero', '%.3f / %.3f' % (
-        statistics.median(took) if took else float('nan'), worst),
-        's', 'median / max of %d, cmd_timeout 0.5 s' % len(took), 'max <= 0.55',
-        worst <= 0.55)
+    median_max_row(row, 'driver: last cmd_vel -> wheels at zero', took, 'cmd_timeout 0.5 s', 0.55)
 
 
 def bench_reconnect(env, row, repeats=5):
@@ -201,10 +206,7 @@ def bench_reconnect(env, row, repeats=5):
     sub.unregister()
     p.stop()
     emu.close()
-    worst = max(took) if took else float('nan')
-    row('driver: emulator back -> first packet', '%.3f / %.3f' % (
-        statistics.median(took) if took else float('nan'), worst),
-        's', 'median / max of %d (backoff up to 0.5 s)' % len(took), 'max <= 1', worst <= 1.0)
+    median_max_row(row, 'driver: emulator back -> first packet', took, 'backoff up to 0.5 s', 1.0)
 
 
 def bench_e4_hil(row):

@@ -19,6 +19,7 @@ Rows:
   the e-puck2 driver: benchmarks/driver.py (latency, rates for 4 and 8 robots, watchdog,
       reconnection, E4 in hil against ideal mode).
 """
+import contextlib
 import json
 import os
 import signal
@@ -220,15 +221,23 @@ def shutdown_time(env, n):
     return took, clean
 
 
-def bench_ros():
-    tmp = tempfile.mkdtemp(prefix='fc_bench_')
-    env = RosEnv(tmp, 'bench')
+@contextlib.contextmanager
+def bench_master():
+    """A master on a free port for the ROS rows, this process a node of it; shut down after."""
+    env = RosEnv(tempfile.mkdtemp(prefix='fc_bench_'), 'bench')
     env.start_master()
     os.environ.update({k: env.env[k] for k in ('ROS_MASTER_URI', 'ROS_HOME', 'ROS_LOG_DIR',
                                                 'ROS_IP')})
     import rospy
     rospy.init_node('bench', disable_signals=True)
     try:
+        yield env
+    finally:
+        env.shutdown()
+
+
+def bench_ros():
+    with bench_master() as env:
         for n in (4, 16, 64):
             row('sim alone RTF, %d moving robots' % n, '%.1fx' % sim_rtf(env, n, 0), '',
                 'speedup 0 (max), GT 30 Hz, 1 subscriber/topic')
@@ -247,8 +256,6 @@ def bench_ros():
                 'no escalation' if clean else 'roslaunch ESCALATED to SIGTERM/SIGKILL'),
             '< 15, no escalation', bool(took < 15.0 and clean))
         bench_driver(env, row, quick='--quick' in sys.argv)
-    finally:
-        env.shutdown()
 
 
 def bench_s4():
@@ -293,17 +300,8 @@ def bench_s4_failures():
 
 
 def bench_driver_only():
-    tmp = tempfile.mkdtemp(prefix='fc_bench_')
-    env = RosEnv(tmp, 'bench')
-    env.start_master()
-    os.environ.update({k: env.env[k] for k in ('ROS_MASTER_URI', 'ROS_HOME', 'ROS_LOG_DIR',
-                                                'ROS_IP')})
-    import rospy
-    rospy.init_node('bench', disable_signals=True)
-    try:
+    with bench_master() as env:
         bench_driver(env, row, quick='--quick' in sys.argv)
-    finally:
-        env.shutdown()
 
 
 def main():

@@ -13,6 +13,7 @@ Safety the GCtronic driver lacks (reference 3.5, 4):
   in wall time alike (simulated time held by the simulator's pause stops the emulator's stream
   without the link being lost), and reconnection is link.Link's, with backoff, for ever.
 """
+import dataclasses
 from dataclasses import dataclass
 from typing import List
 
@@ -92,7 +93,7 @@ class DriverCore:
         self.last_rx = (now, wall)
         self.reader = p.PacketReader(images=self.reader.images, errors=self.reader.errors)
         self.counts['connects'] += 1
-        first = p.Command(**{**self.cmd.__dict__})
+        first = dataclasses.replace(self.cmd)
         if self.calibrate_ir:
             first.settings |= p.SETTING_CALIBRATE_IR
         return p.encode_command(first)

@@ -224,7 +224,7 @@ class PacketReader:
             kind = buf[i]
             n = PAYLOAD_LEN.get(kind)
             if n is None or (kind == IMAGE and not self.images):
-                self._error(i, 'unexpected header byte 0x%02x' % kind)
+                self._error('unexpected header byte 0x%02x' % kind)
                 i += 1
                 continue
             if len(buf) - i - 1 < n:
@@ -234,7 +234,7 @@ class PacketReader:
                 try:
                     value = decode_sensors(payload)
                 except ProtocolError as e:
-                    self._error(i, str(e))
+                    self._error(str(e))
                     i += 1
                     continue
             else:
@@ -249,6 +249,6 @@ class PacketReader:
         """Bytes held waiting for the rest of a packet."""
         return len(self._buf)
 
-    def _error(self, offset, text):
+    def _error(self, text):
         self.errors += 1
         self.last_error = text

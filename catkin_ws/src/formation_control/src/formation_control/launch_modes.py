@@ -95,7 +95,7 @@ def driver_params(modes, robot, profile, roster=None, source='the roster'):
             'the scenario, or sim:=true' % (modes.sim, profile.name))
     params = dict(wheel_radius=profile.wheel_radius, axle=profile.axle,
                   steps_per_rev=profile.steps_per_rev,
-                  speed_clamp=int(round(profile.wheel_clamp / profile.metres_per_step)))
+                  speed_clamp=profile.wheel_clamp_steps)
     if modes.simulated:
         params.update(epuck2_address=HIL_ADDRESS, port_param=EMULATOR_PORT_PARAM % robot)
         return params

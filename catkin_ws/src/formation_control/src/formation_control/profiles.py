@@ -61,6 +61,11 @@ class RobotProfile:
         """Rim travel per motor step [m] (stepper robots only)."""
         return 2.0 * math.pi * self.wheel_radius / self.steps_per_rev
 
+    @property
+    def wheel_clamp_steps(self):
+        """The hardware clamp in whole motor steps/s (stepper robots only)."""
+        return int(round(self.wheel_clamp / self.metres_per_step))
+
     def wheels(self, v, w):
         """(right, left) rim speeds [m/s] for a unicycle command (eq. 3.2 inverted); floats or
         arrays."""

@@ -18,13 +18,12 @@ class Emulators:
     def __init__(self, robots, profile, on_command, host='127.0.0.1'):
         self.per_step = profile.metres_per_step
         self.profile = profile
-        clamp = int(round(profile.wheel_clamp / self.per_step))
         self.servers = {}
         self.cut_until = {}              # robot -> simulated time its link fault ends [s]
         try:
             for k, name in enumerate(robots):
                 self.servers[name] = EmulatorServer(
-                    0, host, Firmware(seed=k, speed_clamp=clamp),
+                    0, host, Firmware(seed=k, speed_clamp=profile.wheel_clamp_steps),
                     on_command=lambda left, right, name=name: on_command(
                         name, *self.twist(left, right)))
         except OSError:
