@@ -67,6 +67,8 @@ def test_a_vanished_robot_is_reported_retried_and_linked_again(server):
         assert h.changes[-1] is False
         level, message, _ = h.core.status(0.0)
         assert level == 2 and '127.0.0.1:%d' % port in message
+        # an attempt has failed while nothing listened: the link must go on trying after it
+        assert wait_until(lambda: 'refused' in h.core.link_error.lower())
         again = EmulatorServer(port, '127.0.0.1')
         again.start_paced()
         try:
