@@ -1,0 +1,12 @@
+"""The overhead localization's ROS-free modules (facts: shared/reference/overhead_localization.md,
+cited in each module):
+
+  tags     tag36h11 bitmaps in the official orientation, from OpenCV's dictionary
+  camera   the pinhole camera over the floor: projection, back-projection to z = h, homography
+  render   synthetic overhead images of tagged robots (tests, benchmarks, the simulator later)
+  detect   ArucoDetector with selectable corner refinement (and an edge-line fit), quad checks
+  pose     planar pose from the corners by the floor-plane method; the roster's Localizer
+
+OpenCV (cv2 with aruco) is imported only inside tags, render and detect functions, so camera
+and pose import without it.
+"""
