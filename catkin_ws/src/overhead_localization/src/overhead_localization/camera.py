@@ -86,7 +86,8 @@ class PinholeCamera:
     def overhead(cls, intrinsics, height, x=0.0, y=0.0, tilt_x_deg=0.0, tilt_y_deg=0.0,
                  yaw_deg=0.0):
         """A camera at (x, y, height) looking down, then turned about the world axes through
-        its centre: by tilt_y about y, tilt_x about x, then yaw about z [deg]."""
+        its centre: by tilt_y about y, tilt_x about x, then yaw about z [deg] (right-handed:
+        a positive tilt_x turns the optical axis towards +y, a positive tilt_y towards -x)."""
         R = rot_z(math.radians(yaw_deg)) @ rot_x(math.radians(tilt_x_deg)) \
             @ rot_y(math.radians(tilt_y_deg)) @ R_LOOKING_DOWN
         return cls(intrinsics, R, (x, y, height))

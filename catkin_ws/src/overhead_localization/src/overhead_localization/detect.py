@@ -150,7 +150,7 @@ class TagDetector:
     """ArucoDetector for tag36h11 with a selectable corner refinement, shape checks, and
     duplicate removal (an id seen twice in a frame is dropped, as apriltag_ros does)."""
 
-    def __init__(self, refinement='subpix', limits=QuadLimits(), remove_duplicates=True,
+    def __init__(self, refinement='lines', limits=QuadLimits(), remove_duplicates=True,
                  **params):
         if refinement not in REFINEMENTS:
             raise ValueError('refinement must be one of %s, not %r' % (REFINEMENTS, refinement))
