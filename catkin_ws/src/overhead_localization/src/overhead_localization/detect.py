@@ -167,8 +167,16 @@ class TagDetector:
         self._detector = cv2.aruco.ArucoDetector(opencv_dictionary(), p)
         self.rejected = []        # (id, reason) of the last detect() call
 
-    def detect(self, gray):
-        """Detections in a mono8 image (H x W uint8); the last call's rejects in .rejected."""
+    def detect(self, gray, box=None):
+        """Detections in a mono8 image (H x W uint8), or only inside its box (u0, v0, u1, v1)
+        [px, half-open] with corners still in full-image pixels (ROI tracking, reference 8.2);
+        the last call's rejects in .rejected."""
+        origin = np.zeros(2)
+        if box is not None:
+            u0, v0, u1, v1 = (int(b) for b in box)
+            u0, v0 = max(u0, 0), max(v0, 0)
+            gray = gray[v0:v1, u0:u1]
+            origin = np.array([u0, v0], float)
         corners, ids, _ = self._detector.detectMarkers(gray)
         self.rejected = []
         if ids is None:
@@ -185,6 +193,7 @@ class TagDetector:
                     self.rejected.append((int(tag_id), 'edge refinement failed'))
                     continue
                 c = refined
+            c += origin
             reason = check_quad(c, self.limits)
             if reason is not None:
                 self.rejected.append((int(tag_id), reason))
