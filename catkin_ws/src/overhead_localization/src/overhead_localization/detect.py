@@ -97,40 +97,39 @@ def refine_lines(img, corners, iterations=2, min_contrast=20.0):
     the dark-to-light edge is found on the side's outward normal where the grey level crosses
     the mean of the inner (black border) and outer (white border) levels. The profile reaches
     0.8 of a cell (the black border is one cell wide) either side. Returns None when a side has
-    fewer than 4 usable samples."""
+    fewer than 4 usable samples. All four sides are sampled in one cv2.remap per iteration."""
     c = np.asarray(corners, dtype=float).copy()
     img = np.asarray(img, dtype=np.float32)
     for _ in range(iterations):
-        centre = c.mean(axis=0)
+        a, b = c, np.roll(c, -1, axis=0)                 # side i runs from corner i to i + 1
+        length = np.hypot(*(b - a).T)
+        t = (b - a) / length[:, None]
+        n = np.column_stack([t[:, 1], -t[:, 0]])
+        n *= np.sign(np.sum(n * ((a + b) / 2 - c.mean(axis=0)), axis=1))[:, None]  # outward
+        reach = min(max(0.8 * length.mean() / 8.0, 1.5), 4.0)
+        d = np.linspace(-reach, reach, int(math.ceil(2 * reach / 0.25)) + 1)
+        f = np.linspace(0.15, 0.85, max(6, int(length.mean() / 1.5)))
+        base = a[:, None, :] + f[None, :, None] * (b - a)[:, None, :]         # 4 x k x 2
+        pts = base[:, :, None, :] + d[None, None, :, None] * n[:, None, None, :]
+        prof = _sample(img, pts)                         # 4 x k x len(d), inside -> outside
+        lo, hi = prof[..., :2].mean(axis=-1), prof[..., -2:].mean(axis=-1)
+        mid = (lo + hi) / 2
+        above = prof >= mid[..., None]
+        j = np.argmax(above, axis=-1)
+        ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=-1)
+        if np.any(ok.sum(axis=1) < 4):
+            return None
+        jm = np.maximum(j - 1, 0)
+        i0 = np.take_along_axis(prof, jm[..., None], -1)[..., 0]
+        i1 = np.take_along_axis(prof, j[..., None], -1)[..., 0]
+        frac = (mid - i0) / np.where(i1 > i0, i1 - i0, 1.0)
+        offset = d[jm] + frac * (d[1] - d[0])
+        q = base + offset[..., None] * n[:, None, :]                          # 4 x k x 2
         lines = []
         for i in range(4):
-            a, b = c[i], c[(i + 1) % 4]
-            length = math.hypot(*(b - a))
-            t = (b - a) / length
-            n = np.array([t[1], -t[0]])
-            if np.dot(n, (a + b) / 2 - centre) < 0:
-                n = -n                                   # outward, towards the white border
-            reach = min(max(0.8 * length / 8.0, 1.5), 4.0)
-            d = np.linspace(-reach, reach, int(math.ceil(2 * reach / 0.25)) + 1)
-            k = max(6, int(length / 1.5))
-            base = a + np.linspace(0.15, 0.85, k)[:, None] * (b - a)
-            pts = base[:, None, :] + d[None, :, None] * n
-            prof = _sample(img, pts)                     # k x len(d), inside -> outside
-            lo, hi = prof[:, :2].mean(axis=1), prof[:, -2:].mean(axis=1)
-            mid = (lo + hi) / 2
-            above = prof >= mid[:, None]
-            j = np.argmax(above, axis=1)
-            ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=1)
-            if ok.sum() < 4:
-                return None
-            rows = np.nonzero(ok)[0]
-            j = j[rows]
-            i0, i1 = prof[rows, j - 1], prof[rows, j]
-            frac = (mid[rows] - i0) / np.where(i1 > i0, i1 - i0, 1.0)
-            offset = d[j - 1] + frac * (d[1] - d[0])
-            q = base[rows] + offset[:, None] * n
-            m = q.mean(axis=0)
-            _, _, vt = np.linalg.svd(q - m)
+            qi = q[i][ok[i]]
+            m = qi.mean(axis=0)
+            _, _, vt = np.linalg.svd(qi - m, full_matrices=False)
             lines.append((m, vt[0]))
         new = np.empty_like(c)
         for i in range(4):
@@ -144,6 +143,18 @@ def refine_lines(img, corners, iterations=2, min_contrast=20.0):
             return None                                  # ran away: not a clean square
         c = new
     return c
+
+
+def _refine_in_patch(gray, corners, margin=8):
+    """refine_lines on a float32 copy of the quad's box plus margin [px] only."""
+    h, w = gray.shape[:2]
+    u0 = max(int(np.floor(corners[:, 0].min())) - margin, 0)
+    v0 = max(int(np.floor(corners[:, 1].min())) - margin, 0)
+    u1 = min(int(np.ceil(corners[:, 0].max())) + margin + 1, w)
+    v1 = min(int(np.ceil(corners[:, 1].max())) + margin + 1, h)
+    origin = np.array([u0, v0], float)
+    refined = refine_lines(gray[v0:v1, u0:u1].astype(np.float32), corners - origin)
+    return None if refined is None else refined + origin
 
 
 class TagDetector:
@@ -182,13 +193,12 @@ class TagDetector:
         if ids is None:
             return []
         shift = _CORNER_SHIFT.get(self.refinement, 0.0)
-        img = gray.astype(np.float32) if self.refinement == 'lines' else None
         found = {}
         for quad, tag_id in zip(corners, ids.ravel()):
             c = np.roll(quad.reshape(4, 2).astype(float), -OPENCV_TO_OFFICIAL_ROLL, axis=0)
             c += shift
-            if img is not None:
-                refined = refine_lines(img, c)
+            if self.refinement == 'lines':
+                refined = _refine_in_patch(gray, c)
                 if refined is None:
                     self.rejected.append((int(tag_id), 'edge refinement failed'))
                     continue
