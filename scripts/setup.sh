@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One-command setup of the workspace on Debian 12 (bookworm): Debian's ROS 1 packages,
 # a venv with the pinned pip packages (system site packages, so rospy stays importable),
-# and catkin_make with Debian's /usr/bin/python3. Idempotent: a second run takes seconds.
+# and catkin_make with the venv's python (Debian's /usr/bin/python3 plus the pins, so that the nodes
+# that need OpenCV find it under roslaunch). Idempotent: a second run takes seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -41,6 +42,6 @@ fi
 
 cd catkin_ws
 # catkin_make is incremental; cmake is re-run only when its inputs change.
-PATH=/usr/bin:$PATH catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 >"$ROOT/catkin_ws/build.log" 2>&1 \
+PATH=/usr/bin:$PATH catkin_make -DPYTHON_EXECUTABLE="$ROOT/.venv/bin/python" >"$ROOT/catkin_ws/build.log" 2>&1 \
   || { tail -40 "$ROOT/catkin_ws/build.log"; echo "setup: catkin_make failed (full log: catkin_ws/build.log)"; exit 1; }
 echo "setup: done (source catkin_ws/devel/setup.bash; venv in .venv)"
