@@ -13,6 +13,7 @@
   <arg name="formation" default="" doc="a formation name from the formations file, instead of the scenario's"/>
   <arg name="sim" default="true" doc="true: the simulator moves the robots | hil: every robot through its e-puck2 driver, TCP and a firmware emulator, bodies in the simulator | false: real robots (drivers for the roster's addresses, overhead camera)"/>
   <arg name="localization" default="" doc="ideal | camera; empty: the scenario's localization"/>
+  <arg name="camera_pose" default="" doc="localization camera: the camera-pose YAML of `rosrun overhead_localization calibrate`; empty: calibrate from the scenario camera's reference tags"/>
   <arg name="rviz" default="false"/>
   <arg name="speedup" default="" doc="simulated seconds per wall second; 0 = as fast as possible; empty: the scenario's sim.speedup, else 1 (real time)"/>
   <arg name="clock_period" default="" doc="simulated seconds between /clock messages; empty: the scenario's sim.clock_period, else 0.01"/>
@@ -58,6 +59,7 @@
       <param name="localization" value="$(arg localization)" type="str"/>
       <param name="robot_launch" value="$(dirname)/robot.launch"/>
       <param name="static_roles" value="$(eval not role_manager)"/>
+      <param name="camera_pose" value="$(arg camera_pose)"/>
     </node>
     <node if="$(arg role_manager)" pkg="formation_control" type="role_manager" name="role_manager"
           output="screen" respawn="true">

@@ -104,9 +104,10 @@ def roslaunch(ros, launch, *args, dump=False):
     ('team.launch', ['sim:=false', 'scenario:=e4_leader_failure'], 'team.launch: sim:=false with '
      'localization ideal: without the simulator only the overhead camera gives poses'),
     ('team.launch', ['sim:=false', 'localization:=camera', 'scenario:=e4_leader_failure'],
-     'team.launch: localization:=camera: needs the overhead AprilTag localization'),
-    ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'camera.yaml')],
-     'camera.yaml: localization: camera: needs the overhead AprilTag localization'),
+     'team.launch: sim:=false drives the real robots, whose addresses come from a roster: none '
+     'given'),
+    ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'camera_bad.yaml')],
+     "camera_bad.yaml: camera.resolution: expected [width, height] in pixels, got [1920]"),
     ('robot.launch', ['robot:=robot9'], 'team.launch: robot:=robot9: not in the team robot0 '
      'robot1 robot2 robot3. Fix: give one of them'),
 ])

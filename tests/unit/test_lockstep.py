@@ -164,3 +164,51 @@ def test_a_linked_controller_is_waited_for_from_its_first_pose():
     ls.on_command('a')
     assert not ls.blocked()
     assert not Lockstep(False, 1.0).blocked()
+
+
+# -- camera mode: the localization's report on each image (lockstep.on_frame / on_localized) --
+
+def test_an_image_holds_time_until_its_report_and_the_seen_robots_answers():
+    ls = team('a', 'b')
+    ls.on_frame(0.1, ('a', 'b'), lambda r: True)
+    assert ls.blocked() and ls.awaiting == {'a', 'b'} and ls.frame_due == 0.1
+    ls.on_command('a')                        # a answers before the report arrives
+    assert ls.blocked()
+    ls.on_localized(0.1, ['a', 'b'])          # b was seen: it still owes its answer
+    assert ls.frame_due is None and ls.awaiting == {'b'} and ls.blocked()
+    ls.on_command('b')
+    assert not ls.blocked()
+
+
+def test_a_robot_the_camera_did_not_see_owes_no_answer():
+    ls = team('a', 'b')
+    ls.on_frame(0.1, ('a', 'b'), lambda r: True)
+    ls.on_localized(0.1, ['a'])               # b out of view (or covered): no pose, no answer
+    assert ls.awaiting == {'a'}
+    ls.on_command('a')
+    assert not ls.blocked()
+    assert ls.active == {'a', 'b'}            # b is still waited for at the next image it is in
+
+
+def test_an_older_report_does_not_release_a_newer_image():
+    ls = team('a')
+    ls.on_frame(0.2, ('a',), lambda r: True)
+    ls.on_localized(0.1, [])
+    assert ls.frame_due == 0.2 and ls.awaiting == {'a'}
+
+
+def test_a_gone_localization_is_given_up_with_the_answers_it_would_have_caused():
+    ls = team('a', timeout=1.0)
+    ls.on_frame(0.1, ('a',), lambda r: True)
+    alive = {'a': True, '/overhead_localization': True}
+    assert ls.waiting(10.0, alive.get)
+    assert ls.waiting(11.5, alive.get)        # alive: a slow localization is waited for
+    alive['/overhead_localization'] = False
+    assert not ls.waiting(11.6, alive.get)
+    assert ls.end_wait() == ([], False) and ls.active == {'a'}
+
+
+def test_frames_do_nothing_without_lockstep():
+    ls = Lockstep(False)
+    ls.on_frame(0.1, ('a',), lambda r: True)
+    assert not ls.blocked() and ls.frame_due is None

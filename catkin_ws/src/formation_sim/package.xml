@@ -17,6 +17,8 @@
   <depend>std_msgs</depend>
   <depend>formation_control</depend>
   <exec_depend>epuck2_driver</exec_depend>
+  <depend>overhead_localization</depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rospkg</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

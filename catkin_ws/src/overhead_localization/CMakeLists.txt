@@ -1,8 +1,15 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(overhead_localization)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 
 catkin_python_setup()
 
-catkin_package()
+add_message_files(FILES LocalizedFrame.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
+
+file(GLOB NODE_SCRIPTS LIST_DIRECTORIES false ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*)
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -12,8 +12,18 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <depend>std_msgs</depend>
+  <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <!-- cv2 with the aruco module: opencv-python-headless (pip, pinned, see NOTES.md); Debian's
-       python3-opencv is not checked yet. The ROS side (rospy, sensor_msgs, geometry_msgs,
-       tf2_msgs) arrives with the node. -->
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- cv2 with the aruco module: opencv-python-headless 4.10.0.84 (pip, pinned in the
+       repository's requirements.txt, installed in its venv, see NOTES.md); Debian's
+       python3-opencv 4.6 has no ArucoDetector. -->
 </package>

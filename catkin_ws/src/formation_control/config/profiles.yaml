@@ -17,6 +17,11 @@ epuck2:
   wheel_clamp_steps: 1100     # the firmware's clamp MOTOR_SPEED_LIMIT [steps/s]
   accel_limit: null           # wheel acceleration limit [m/s^2]; null = none
   min_distance_margin: 0.01   # 2 Rr + 1 cm = 0.08 m (the square's 0.15 m slots leave little)
+  # the tag the overhead camera sees when no roster gives one (INTERFACE "Roster, tags and
+  # camera"), and the lab's camera (scenario key camera:, formation_control.camera_setup):
+  # the issue's render, 1920x1080 at f = 1400 px from 2 m sees 2.7 m x 1.5 m of floor
+  tag: {size: 0.04, height: 0.05}
+  camera: {z: 2.0, resolution: [1920, 1080], f: 1400}
   gains:                      # the thesis's experiments (e-puck2): eps 0.9, b 10, k 2.2
     eps: 0.9
     b: 10.0
@@ -33,6 +38,10 @@ generic:
   wheel_limit: 0.30           # wheel speed limit [m/s]
   accel_limit: null
   min_distance_margin: 0.02   # 2 Rr + 2 cm = 0.23 m, what the contact guard keeps
+  # the 4 m circles with 1 m slots need about 10 m x 10 m of floor: 16 m up at f = 1400 px
+  # (18 m x 10 m), where a 0.3 m tag spans 26 px as the e-puck2's 4 cm tag spans 28 px from 2 m
+  tag: {size: 0.3, height: 0.2}
+  camera: {z: 16.0, resolution: [1920, 1080], f: 1400}
   gains:                      # the thesis's simulations: eps 0.9, b 2, k 1.8
     eps: 0.9
     b: 2.0

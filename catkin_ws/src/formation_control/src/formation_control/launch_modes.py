@@ -107,3 +107,22 @@ def driver_params(modes, robot, profile, roster=None, source='the roster'):
             % ('none given' if roster is None else '%s has no robot %s' % (source, robot), robot))
     params.update(epuck2_address=entry.address, port=entry.port)
     return params
+
+
+def localization_params(modes, scn, profile, roster=None, camera_pose_file=''):
+    """The overhead localization's private parameters (camera mode; the node imports nothing
+    from this package): the robots' tags (the roster's, or robot k on tag k in the simulator,
+    camera_setup.team_tags) and the camera's pose: ``camera_pose_file`` (the calibration's
+    YAML) when given, else the scenario camera's (camera_setup: reference tags to calibrate
+    from, or its pose by hand with ``calibrate: false``). Raises LaunchModeError with the fix
+    for real robots without a roster."""
+    from formation_control.camera_setup import camera_setup, team_tags
+    if not modes.simulated and roster is None:
+        raise LaunchModeError('sim:=false: the overhead localization needs the robots\' tag ids '
+                              'from a roster. Fix: give roster:=FILE')
+    tags = team_tags(scn, profile, roster)
+    params = camera_setup(scn, profile, tags).localization_params(tags)
+    if camera_pose_file:
+        params.pop('camera_pose', None)
+        params['camera_pose_file'] = str(camera_pose_file)
+    return params

@@ -3,7 +3,7 @@ entry, then one ``<include>`` of robot.launch per robot in join order, on its ro
 (roslaunch XML cannot loop, so the bring-up generates this part). No ROS.
 """
 import os
-from xml.sax.saxutils import quoteattr
+from xml.sax.saxutils import escape, quoteattr
 
 
 def launch_arg(value):
@@ -47,11 +47,22 @@ def include_xml(robot_launch, args):
         '<arg %s/>' % _attrs({'name': k, 'value': v}) for k, v in args.items()))
 
 
-def team_launch_xml(robots, roster, robot_launch, args):
-    """The launch document: ``roster``'s machines (roster.Roster, or None), then robot_launch
+def localization_xml(params):
+    """The /overhead_localization node with its private parameters ``params`` (a dict)."""
+    import yaml
+    return ('<node pkg="overhead_localization" type="overhead_localization" '
+            'name="overhead_localization" output="log"><rosparam>%s</rosparam></node>'
+            % escape(yaml.safe_dump(params, default_flow_style=None)))
+
+
+def team_launch_xml(robots, roster, robot_launch, args, localization=None):
+    """The launch document: ``roster``'s machines (roster.Roster, or None), the overhead
+    localization with parameters ``localization`` (a dict; None: not run), then robot_launch
     included once per robot of ``robots`` (join order) with ``args`` ({name: str}, the same for
     every robot) plus ``robot`` and ``machine`` (its roster machine, '' = this computer)."""
     xml = ['<launch>']
+    if localization is not None:
+        xml.append('  ' + localization_xml(localization))
     for m in (roster.machines.values() if roster else ()):
         xml.append('  ' + machine_xml(m, robot_launch))
     for robot in robots:

@@ -40,6 +40,9 @@ class RobotProfile:
     steps_per_rev: Optional[int] = None   # stepper robots: motor steps per wheel turn
     gains: Dict[str, float] = field(default_factory=dict, hash=False)  # GAIN_KEYS -> default
     min_distance_margin: float = STOP_GAP   # [m] beyond 2 Rr (min_distance)
+    tag_size: Optional[float] = None     # [m] the overhead camera's tag (black square edge)
+    tag_height: Optional[float] = None   # [m] the tag above the floor
+    camera: Dict[str, object] = field(default_factory=dict, hash=False)   # camera_setup defaults
 
     @property
     def min_distance(self):
@@ -86,7 +89,7 @@ class RobotProfile:
 
 _ALLOWED = {'radius', 'wheel_diameter', 'axle', 'wheel_limit', 'steps_per_rev',
             'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit', 'gains',
-            'min_distance_margin'}
+            'min_distance_margin', 'tag', 'camera'}
 
 
 def _gains(name, g, source):
@@ -123,6 +126,10 @@ def _from_dict(name, d, source):
             or not math.isfinite(margin) or margin < 0.0:
         raise ValueError('%s: profile %r: min_distance_margin: expected a finite number >= 0 '
                          '[m], got %r' % (source, name, margin))
+    tag = d.get('tag')
+    if tag is not None and not (isinstance(tag, dict) and set(tag) == {'size', 'height'}):
+        raise ValueError('%s: profile %r: tag: expected {size, height} [m], got %r'
+                         % (source, name, tag))
     try:
         wheel_radius = 0.5 * float(d['wheel_diameter'])
         steps = d.get('steps_per_rev')
@@ -137,7 +144,10 @@ def _from_dict(name, d, source):
                             axle=float(d['axle']), wheel_limit=limit, wheel_clamp=clamp,
                             accel_limit=d.get('accel_limit'),
                             steps_per_rev=int(steps) if steps else None, gains=gains,
-                            min_distance_margin=float(margin))
+                            min_distance_margin=float(margin),
+                            tag_size=float(tag['size']) if tag else None,
+                            tag_height=float(tag['height']) if tag else None,
+                            camera=dict(d.get('camera') or {}))
     except KeyError as e:
         raise ValueError('%s: profile %r: missing key %s' % (source, name, e)) from None
 

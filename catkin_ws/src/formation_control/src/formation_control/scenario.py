@@ -4,7 +4,8 @@ and validated.
 A scenario is YAML; every key is checked, and an error names the file, the key and the fix.
 Lengths m, times s of simulated time, angles deg where the key ends in ``_deg``.
 Keys beyond the interface's own (documented in README "Scenario files"): ``description``,
-``controller`` (gains), ``sim`` (simulator options), ``role_manager``, ``seed``; in ``expect``,
+``controller`` (gains), ``sim`` (simulator options), ``role_manager``, ``seed``, ``camera``
+(the overhead camera, formation_control.camera_setup); in ``expect``,
 ``joined_within`` and ``always: {min_distance: profile}`` (docs/INTERFACE.md).
 """
 import math
@@ -20,7 +21,7 @@ from formation_control.trajectories import make_trajectory
 
 TOP_KEYS = {'name', 'description', 'robots', 'profile', 'formation', 'trajectory', 'mode',
             'localization', 'initial_poses', 'obstacles', 'events', 'expect', 'duration',
-            'controller', 'sim', 'role_manager', 'seed'}
+            'controller', 'sim', 'role_manager', 'seed', 'camera'}
 REQUIRED = ('name', 'robots', 'trajectory', 'duration')
 CONTROLLER_KEYS = {'eps', 'b', 'k', 'delta', 'eps_c', 'hysteresis', 'v_avoid', 'pose_timeout',
                    'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain'}
@@ -68,6 +69,7 @@ class Scenario:
     sim: dict = field(default_factory=dict)
     role_manager: dict = field(default_factory=dict)
     seed: int = 0
+    camera: Dict = field(default_factory=dict)   # the overhead camera (camera_setup)
     source: str = '<string>'
     description: str = ''
 
@@ -303,7 +305,7 @@ def parse(data, source='<string>', formations_file=None):
                           ('role_manager', ROLE_MANAGER_KEYS)):
         if sect in data:
             check_keys(source, sect, data[sect], allowed)
-    return Scenario(
+    scn = Scenario(
         name=str(data['name']), robots=list(robots), profile=profile_name, slots=slots,
         trajectory=dict(traj), mode=mode, rotate_period=period, localization=loc,
         initial_poses=poses, obstacles=obstacles,
@@ -312,7 +314,12 @@ def parse(data, source='<string>', formations_file=None):
         duration=number(source, 'duration', data['duration'], positive=True),
         controller=dict(data.get('controller') or {}), sim=dict(data.get('sim') or {}),
         role_manager=dict(data.get('role_manager') or {}), seed=int(data.get('seed', 0)),
+        camera=dict(data.get('camera') or {}),
         source=source, description=str(data.get('description', '')))
+    if 'camera' in data:   # checked here; again with the roster's tags by check_team
+        from formation_control.camera_setup import camera_setup, team_tags
+        camera_setup(scn, profile, team_tags(scn, profile))
+    return scn
 
 
 def resolve(path):

@@ -12,6 +12,14 @@ and never removes a robot, while a killed one's connection closes and it is give
 one, every robot late at the timeout is. The role manager likewise (``alive(MANAGER)``): a
 restarting one is given up until its next report.
 
+With the overhead camera (``localization: camera``) the poses are the localization's: after an
+image at t goes out (``on_frame``), time also waits for the localization's report on it
+(``on_localized``: the robots it published a pose for), and a robot it did not see owes no
+answer. Every active robot is marked as owing one when the image goes out, before anything can
+answer (a robot seen then answers as in ideal mode, perhaps before the report arrives), and the
+report releases the robots not seen. A localization that is gone (``alive(LOCALIZER)`` false
+past the timeout) is given up for that image, and with it the answers.
+
 ``TeamWait`` (the simulator's ``~wait_for_team``): time is held at 0 until every robot has sent
 a heartbeat, or until a wall deadline, so that a team whose controllers start slowly starts
 together.
@@ -22,6 +30,7 @@ import math
 
 HEARD_SLACK = 0.08   # [s] heartbeats are at least 20 Hz: 0.05 s apart, plus polling
 MANAGER = '/team/role_manager'   # the name ``alive`` is asked about for the role manager
+LOCALIZER = '/overhead_localization'   # ... and for the localization (camera mode)
 
 
 class Lockstep:
@@ -38,6 +47,7 @@ class Lockstep:
         self._deadline = None    # [s wall] of the wait in progress
         self._gone = []          # robots given up during the wait in progress
         self._manager_gone = False
+        self.frame_due = None    # [s] stamp of the image whose localization report is owed
 
     def on_command(self, robot):
         """``robot`` sent a command: it answered, and is waited for from now on."""
@@ -57,6 +67,23 @@ class Lockstep:
             self.awaiting.add(robot)
             self.heard_due = stamp - HEARD_SLACK
 
+    def on_frame(self, stamp, robots, connected):
+        """An image taken at ``stamp`` [s] goes out (camera mode): its report is owed, and each
+        of ``robots`` an answer as for a pose (``connected(robot)``, as on_poses) until the
+        report says it was not seen."""
+        if not self.enabled:
+            return
+        self.frame_due = stamp
+        for robot in robots:
+            self.on_poses(robot, stamp, connected(robot))
+
+    def on_localized(self, stamp, seen):
+        """The localization's report on the image of ``stamp`` [s]: it published poses of the
+        robots ``seen``; the others owe no answer to it."""
+        if self.frame_due is not None and stamp >= self.frame_due - 1e-9:
+            self.frame_due = None
+            self.awaiting.intersection_update(seen)
+
     def on_heard(self, robots, stamps):
         """A role manager report: robots[k]'s newest processed heartbeat is stamps[k] [s]."""
         self.heard = dict(zip(robots, stamps))
@@ -70,8 +97,9 @@ class Lockstep:
         return any(self.heard.get(r, -math.inf) < due for r in self.active)
 
     def blocked(self):
-        """Whether time must wait: answers outstanding or the role manager behind."""
-        return bool(self.awaiting) or self.manager_behind()
+        """Whether time must wait: answers or a localization report outstanding, or the role
+        manager behind."""
+        return bool(self.awaiting) or self.frame_due is not None or self.manager_behind()
 
     def waiting(self, wall, alive=None):
         """Whether time is still held at wall time ``wall`` [s]: blocked, and the wait (begun
@@ -85,6 +113,9 @@ class Lockstep:
             return True
         if alive is None:
             return False
+        if self.frame_due is not None and not alive(LOCALIZER):
+            self.frame_due = None                 # no report, and no pose, is coming
+            self.awaiting.clear()
         gone = sorted(r for r in self.awaiting if not alive(r))
         self._give_up(gone)
         if self.manager_behind() and not alive(MANAGER):
@@ -101,6 +132,7 @@ class Lockstep:
         no longer waited for, nor a role manager still behind. Returns (the robots given up in
         this wait, sorted; whether the role manager was given up)."""
         self._deadline = None
+        self.frame_due = None
         self._give_up(sorted(self.awaiting))
         gone, self._gone = sorted(self._gone), []
         manager = self._manager_gone or self.manager_behind()

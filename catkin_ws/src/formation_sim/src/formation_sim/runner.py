@@ -38,7 +38,7 @@ REPO = os.path.normpath(os.path.join(PACKAGE_DIR, '..', '..', '..'))
 TEAM_LAUNCH = os.path.join(REPO, 'launch', 'team.launch')
 ROBOT_LAUNCH = os.path.join(REPO, 'launch', 'robot.launch')
 RECORDED = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/tf', '/sim/contacts',
-            '/sim/stats', '/rosout']
+            '/sim/stats', '/rosout', '/overhead_localization/frames']
 RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state']
 JOIN_WAIT = 30.0     # [s of wall time] with time paused, for the role manager to take a robot back
 
@@ -72,8 +72,9 @@ def check_launch_files():
 class Runner:
     """One run of scenario ``scn`` with its logs, ROS home and bag in folder ``out``."""
 
-    def __init__(self, scn, out, speedup, clock_period, quiet, sim='true'):
+    def __init__(self, scn, out, speedup, clock_period, quiet, sim='true', localization=''):
         self.scn, self.out, self.quiet, self.sim = scn, out, quiet, sim
+        self.localization = localization   # ideal | camera | '' (the scenario's)
         self.speedup, self.clock_period = speedup, clock_period
         self.procs = []
         self.env = dict(os.environ)
@@ -204,8 +205,8 @@ class Runner:
         self.start(['rosbag', 'record', '-O', bag, '__name:=recorder'] + topics, 'rosbag')
         self.start(['roslaunch', TEAM_LAUNCH, 'scenario:=' + self.scn.source,
                     'start_paused:=true', 'speedup:=%g' % self.speedup,
-                    'clock_period:=%g' % self.clock_period, 'sync:=true', 'sim:=' + self.sim],
-                   'team')
+                    'clock_period:=%g' % self.clock_period, 'sync:=true', 'sim:=' + self.sim,
+                    'localization:=' + self.localization], 'team')
         return bag
 
     def wait_for_team(self):
@@ -295,7 +296,7 @@ class Runner:
         driver = '/%s/epuck2_driver' % e.target
         old_driver = node_uri(driver)
         self.start(['roslaunch', ROBOT_LAUNCH, 'robot:=' + e.target, 'sim:=' + self.sim,
-                    'scenario:=' + self.scn.source], 'launch_%s_%g' % (e.target, e.t))
+                    'localization:=' + self.localization, 'scenario:=' + self.scn.source], 'launch_%s_%g' % (e.target, e.t))
         # Up means: it heartbeats on the current simulated time, i.e. it receives /clock
         # (a new node first reports t = 0, before its /clock subscription connects).
         self.wait(lambda: e.target in self.beats and

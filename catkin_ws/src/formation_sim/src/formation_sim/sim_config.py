@@ -12,8 +12,10 @@ Options (private parameters of /sim; lengths m, times s of simulated time unless
   profile (str, generic): the robot profile (config/profiles.yaml).
   initial_poses (YAML str or dict, {}): {robot: {x, y, theta_deg}}; the others from the
       scenario, else in a row along x spaced by four robot radii.
-  localization (str, ideal): ideal (the simulator publishes pose and TF) | camera | none (ground
-      truth only).
+  localization (str, ideal): ideal (the simulator publishes pose and TF) | camera (the
+      simulator renders the overhead camera of the scenario's ``camera:`` key,
+      formation_control.camera_setup, and the overhead localization publishes pose and TF;
+      needs a scenario) | none (ground truth only).
   speedup (float, 1.0): simulated seconds per wall second; 0 = as fast as possible.
   physics_rate (float, 100) [Hz]: physics steps per simulated second.
   clock_period (float, 0.01): simulated seconds between /clock messages.
@@ -49,6 +51,7 @@ from typing import List, Optional, Tuple
 
 import yaml
 
+from formation_control.camera_setup import camera_setup, team_tags
 from formation_control.profiles import get_profile
 from formation_control.team import team_from_params
 from formation_sim.world import DiscObstacle, WheelNoise, World
@@ -64,9 +67,14 @@ def not_given(value):
 def load_scenario(get_param):
     """The scenario as team.launch plays it (its robots from ~robots or ~roster), or None when
     ~scenario is not given. ``get_param(name, default)`` is like rospy.get_param."""
+    return load_team(get_param)[0]
+
+
+def load_team(get_param):
+    """(the scenario as load_scenario gives it, the roster or None)."""
     if not_given(get_param('~scenario', None)):
-        return None
-    return team_from_params(get_param)[0]
+        return None, None
+    return team_from_params(get_param)
 
 
 def robot_names(value):
@@ -144,6 +152,8 @@ class SimConfig:
     sync_timeout: float = 1.0        # [s wall]
     driver_status: bool = True
     hil: bool = False
+    camera: object = None            # camera_setup.CameraSetup in localization camera
+    tags: object = None              # camera_setup.TeamTags: what the camera sees of each robot
 
     @property
     def ideal(self):
@@ -151,9 +161,10 @@ class SimConfig:
         return self.localization == 'ideal'
 
     @classmethod
-    def from_params(cls, get_param, scenario=None):
+    def from_params(cls, get_param, scenario=None, roster=None):
         """The configuration from ``get_param(name, default)`` (like rospy.get_param, private
-        names '~x') and the Scenario (or None). Raises ValueError for a bad value."""
+        names '~x'), the Scenario (or None) and its roster (or None: the robots' tags then
+        from the profile). Raises ValueError for a bad value."""
         scn = scenario
         sim = scn.sim if scn else {}
 
@@ -185,6 +196,13 @@ class SimConfig:
             raise ValueError('~hil: the firmware emulators speak e-puck2, but the robot profile is '
                              '%r. Fix: profile: epuck2 in the scenario, or sim:=true'
                              % profile.name)
+        camera = tags = None
+        if localization == 'camera':
+            if scn is None:
+                raise ValueError('~localization camera: the camera and the tags come from a '
+                                 'scenario (its camera: key). Fix: give ~scenario')
+            tags = team_tags(scn, profile, roster)
+            camera = camera_setup(scn, profile, tags)
         accel = _optional('accel_limit', opt('accel_limit', None))
         bounds = _optional('bounds', opt('bounds', None))
         if bounds is not None and len(bounds) != 4:
@@ -211,7 +229,7 @@ class SimConfig:
             sync=_flag('sync', own('sync', False)),
             sync_timeout=_number('sync_timeout', own('sync_timeout', 1.0)),
             driver_status=_flag('driver_status', own('driver_status', True)) and not hil,
-            hil=hil)
+            hil=hil, camera=camera, tags=tags)
 
     def make_world(self):
         """The physics (formation_sim.world.World) of this configuration."""

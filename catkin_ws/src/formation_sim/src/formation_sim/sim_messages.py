@@ -8,6 +8,7 @@ import genpy
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo, Image
 from tf2_msgs.msg import TFMessage
 
 from formation_sim.msg import Contact, SimStats
@@ -86,3 +87,27 @@ def stats_msg(world, paused, real_time_factor, speedup):
                     robot_contacts=c['robot'], obstacle_contacts=c['obstacle'],
                     bounds_exits=c['bounds'], min_robot_distance=world.min_robot_distance,
                     robots=world.names)
+
+
+def camera_info_msg(width, height, K, frame_id):
+    """The overhead camera's CameraInfo (no distortion: plumb_bob with D = 0, R = I, P = [K|0]);
+    its stamp is set at each image."""
+    m = CameraInfo()
+    m.header.frame_id = frame_id
+    m.width, m.height = int(width), int(height)
+    m.distortion_model = 'plumb_bob'
+    m.D = [0.0] * 5
+    m.K = [float(v) for v in K.ravel()]
+    m.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    m.P = [m.K[0], m.K[1], m.K[2], 0.0, m.K[3], m.K[4], m.K[5], 0.0, 0.0, 0.0, 1.0, 0.0]
+    return m
+
+
+def image_msg(img, t, frame_id):
+    """A mono8 Image of the H x W uint8 array ``img`` taken at simulated time ``t`` [s]."""
+    m = Image()
+    m.header.stamp, m.header.frame_id = stamp(t), frame_id
+    m.height, m.width = img.shape
+    m.encoding, m.is_bigendian, m.step = 'mono8', 0, img.shape[1]
+    m.data = img.tobytes()
+    return m

@@ -6,7 +6,8 @@ Each ``step(wall)`` advances the physics one ``dt`` unless time is held (paused,
 team, or reaching the instant set by ``set_pause_at``), and says what is due at the new
 simulated time t (a ``Tick``): ground truth and the driver status at their periods of simulated
 time, the pose measurements released at t (with ``sync``, their active robots then owe an
-answer), and /clock, the only point where pacing sleeps. While time is held, /clock repeats
+answer), in camera mode the image due at t (the robots' poses, those whose localization is
+dropped hidden: their tags are covered), and /clock, the only point where pacing sleeps. While time is held, /clock repeats
 and the driver status goes on at a wall period, so that late subscribers hear both.
 """
 import threading
@@ -34,6 +35,7 @@ class Tick:
     ground_truth: bool = False     # ground truth is due
     driver_status: bool = False    # the driver status is due
     poses: List[PoseSample] = field(default_factory=list)        # measurements released now
+    frame: Optional[list] = None   # camera mode, an image is due: [(robot index, x, y, theta)]
     clock: bool = True             # /clock is due (then pace)
 
 
@@ -61,6 +63,7 @@ class Simulator:
         self._held_status_wall = wall
         self._due = [Periodic(p) for p in (cfg.ground_truth_period, DRIVER_STATUS_PERIOD,
                                            cfg.pose_period, cfg.clock_period)]
+        self._frame_due = Periodic(1.0 / cfg.camera.rate) if cfg.camera is not None else None
 
     # -- inputs, from any thread --------------------------------------------------------
     def command(self, robot, v, w, answer=True):
@@ -71,6 +74,11 @@ class Simulator:
             if answer:
                 self.lockstep.on_command(robot)
             return self.world.set_command(robot, v, w)
+
+    def localized(self, stamp, robots):
+        """The localization's report on the image of ``stamp`` [s]: poses of ``robots`` went out."""
+        with self.lock:
+            self.lockstep.on_localized(stamp, robots)
 
     def heard(self, robots, stamps):
         """A role manager report: robots[k]'s newest processed heartbeat is stamps[k] [s]."""
@@ -165,6 +173,13 @@ class Simulator:
             if sample:
                 self.sensor.sample(t, self.world.pose)
             tick.poses = self.sensor.release(t)
+        if self._frame_due is not None and self._frame_due.due(t):
+            with self.lock:   # noted before the image goes out, so an answer cannot come first
+                tick.frame = [(i, float(p[0]), float(p[1]), float(p[2]))
+                              for i, (name, p) in enumerate(zip(self.cfg.robots, self.world.pose))
+                              if not t < self.sensor.dropped_until[name]]
+                self.lockstep.on_frame(t, self.cfg.robots, lambda r: self.alive is not None
+                                       and self.alive(r))
         if tick.poses:
             with self.lock:   # noted before the poses go out, so an answer cannot come first
                 for s in tick.poses:
