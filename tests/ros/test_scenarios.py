@@ -1,5 +1,6 @@
 """Scenarios end to end through the runner: its own master, team.launch, rosbag, report."""
 import json
+import math
 import os
 import re
 import subprocess
@@ -14,10 +15,10 @@ from harness import ROOT
 DATA = os.path.join(ROOT, 'tests', 'data')
 
 
-def run_scenario(ros_env, scenario, out, timeout=900, sim='true'):
+def run_scenario(ros_env, scenario, out, timeout=900, sim='true', localization=''):
     return subprocess.run(['rosrun', 'formation_sim', 'run_scenario', scenario, '--out',
-                           str(out), '--quiet', '--sim', sim], env=ros_env.env,
-                          capture_output=True, text=True, timeout=timeout)
+                           str(out), '--quiet', '--sim', sim, '--localization', localization],
+                          env=ros_env.env, capture_output=True, text=True, timeout=timeout)
 
 
 def report(out):
@@ -197,10 +198,10 @@ def test_s3_4_periodic_leader_switch(ros_env, tmp_path):
     assert report(tmp_path)['min_inter_robot_distance_m'] >= 0.21
 
 
-def run_failure_case(ros_env, out, name, role_tables, sim='true'):
+def run_failure_case(ros_env, out, name, role_tables, sim='true', localization=''):
     """Run a failure case: it passes, publishes exactly ``role_tables`` (slots, in order) and
     every failure is detected within 0.3 s; returns its report."""
-    res = run_scenario(ros_env, name, out, sim=sim)
+    res = run_scenario(ros_env, name, out, sim=sim, localization=localization)
     assert res.returncode == 0, res.stdout + res.stderr
     assert [slots for _, _, slots, _ in roles_in_bag(out / 'run.bag')] == role_tables
     rep = report(out)
@@ -246,14 +247,22 @@ E4_FAILURES = {
 }
 
 
-@pytest.mark.parametrize('name,sim', [(n, 'true') for n in sorted(E4_FAILURES)]
-                         + [('e4_leader_failure', 'hil')])
-def test_e4_failure_cases(ros_env, tmp_path, name, sim):
+@pytest.mark.parametrize('name,sim,localization', [(n, 'true', '') for n in sorted(E4_FAILURES)]
+                         + [('e4_leader_failure', 'hil', ''),
+                            ('e4_leader_failure', 'true', 'camera')])
+def test_e4_failure_cases(ros_env, tmp_path, name, sim, localization):
     """E4 (e-puck2): the role-table sequence, detection within 0.3 s, re-formed within 60 s,
     nobody closer than 2 Rr + 1 cm, no contact, no conflict; e4_leader_failure in hil too
-    (every command through the robot's driver, TCP and its firmware emulator), with the
-    scenario's own expectations (its 1 mm slot and tracking bounds included)."""
-    rep = run_failure_case(ros_env, tmp_path, name, E4_FAILURES[name], sim)
+    (every command through the robot's driver, TCP and its firmware emulator) and in camera
+    mode (the simulator renders the overhead camera, /overhead_localization gives every pose),
+    with the scenario's own expectations (its 1 mm slot and tracking bounds included)."""
+    rep = run_failure_case(ros_env, tmp_path, name, E4_FAILURES[name], sim, localization)
+    if localization == 'camera':   # every pose the controllers used came from the camera
+        with rosbag.Bag(str(tmp_path / 'run.bag')) as bag:
+            callers = {c.topic: c.header['callerid'].decode() for c in bag._get_connections()
+                       if c.topic.endswith('/pose')}
+        assert sorted(callers) == ['/robot%d/pose' % i for i in range(4)], callers
+        assert set(callers.values()) == {'/overhead_localization'}, callers
     assert all(t is not None and t <= 60.0 for e, t in rep['reformation_time_s'].items()
                if e.startswith('kill')), rep['reformation_time_s']
     assert all(t <= 1.0 for t in rep['join_time_s'].values())
@@ -383,3 +392,38 @@ def test_hil_a_robot_whose_link_drops_loses_its_role_and_rejoins_at_the_end(ros_
              if m.robot == 'robot2']
     lost = [t for t, h in beats if h == 2]                  # Heartbeat.NO_DRIVER
     assert lost and 60.0 <= min(lost) < 60.2 and max(lost) < 70.0, (min(lost), max(lost))
+
+
+def test_camera_a_robot_that_leaves_the_view_loses_its_role(ros_env, tmp_path):
+    """Camera mode: the team drives out of the overhead camera's view. The leader's tag leaves
+    the image first (read from its ground truth and the camera of the scenario); it gets no
+    pose from the localization, reports NO_POSE and the role manager gives robot1 the lead,
+    within the localization's stale time, the controller's pose timeout and the detection
+    (0.5 + 0.5 + 0.3 s)."""
+    from formation_control import scenario as scenario_mod
+    from formation_control.camera_setup import camera_setup, team_tags
+    from formation_control.profiles import get_profile
+    from formation_sim.overhead_camera import OverheadCamera
+    from overhead_localization.pose import tag_corners
+    path = os.path.join(DATA, 'e4_camera_leaves_view.yaml')
+    res = run_scenario(ros_env, path, tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    scn = scenario_mod.load(path)
+    profile = get_profile(scn.profile)
+    tags = team_tags(scn, profile)
+    cam = OverheadCamera(camera_setup(scn, profile, tags), tags, scn.robots, profile.radius).camera
+    exit_t = None
+    with rosbag.Bag(str(tmp_path / 'run.bag')) as bag:
+        for _, m, _ in bag.read_messages(['/robot0/ground_truth']):
+            p, q = m.pose.pose.position, m.pose.pose.orientation
+            uv = cam.project(tag_corners(p.x, p.y, 2 * math.atan2(q.z, q.w), tags.size,
+                                         tags.height))
+            if not (np.all(uv >= 0) and np.all(uv[:, 0] <= cam.width - 1)
+                    and np.all(uv[:, 1] <= cam.height - 1)):
+                exit_t = m.header.stamp.to_sec()
+                break
+    assert exit_t is not None and 10.0 < exit_t < 18.0, exit_t
+    tables = roles_in_bag(tmp_path / 'run.bag')
+    assert tables[0][2] == ['robot0', 'robot1', 'robot2']
+    assert tables[1][2] == ['robot1', 'robot2', ''], tables
+    assert 0.0 < tables[1][0] - exit_t <= 1.3, (exit_t, tables[1][0])
