@@ -13,6 +13,10 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- nodes/calibrate's optional ROS mode (one frame from the camera's topics) -->
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <!-- cv2 with the aruco module: opencv-python-headless (pip, pinned, see NOTES.md); Debian's
        python3-opencv is not checked yet. The ROS side (rospy, sensor_msgs, geometry_msgs,
        tf2_msgs) arrives with the node. -->

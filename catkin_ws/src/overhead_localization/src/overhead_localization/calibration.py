@@ -167,6 +167,7 @@ class CameraPose:
     position_std_m: tuple = ()
     rotation_std_deg: tuple = ()
     tags_used: tuple = ()
+    tags_missing: tuple = ()
     intrinsics: Intrinsics = None
     distortion: tuple = ()
 
@@ -305,6 +306,10 @@ def calibrate_from_detections(detections, references, intrinsics, D=None,
         if det.tag_id in refs:
             seen[det.tag_id] = np.asarray(det.corners, dtype=float).reshape(4, 2)
     missing = sorted(set(refs) - set(seen))
+    if len(refs) < MIN_TAGS:
+        raise CalibrationError('the reference tags file lists only %d tag(s) (%s); at least %d '
+                               'are needed, spread over the field of view'
+                               % (len(refs), ', '.join(map(str, sorted(refs))), MIN_TAGS))
     if len(seen) < MIN_TAGS:
         raise CalibrationError(
             'only %d of the %d reference tags seen (%s); at least %d are needed. Missing: %s. '
@@ -341,7 +346,8 @@ def calibrate_from_detections(detections, references, intrinsics, D=None,
                       reprojection_max_px=float(np.max(np.hypot(res[..., 0], res[..., 1]))),
                       per_tag_rms_px=per_tag, position_std_m=tuple(std[:3]),
                       rotation_std_deg=tuple(np.degrees(std[3:])),
-                      tags_used=tuple(t.id for t in used), intrinsics=intrinsics,
+                      tags_used=tuple(t.id for t in used), tags_missing=tuple(missing),
+                      intrinsics=intrinsics,
                       distortion=tuple(float(d) for d in Dv))
 
 
@@ -426,6 +432,7 @@ def format_camera_pose(pose, source=''):
         'per_tag_rms_px: {%s}' % ', '.join('%d: %s' % (k, _f(v, 4))
                                            for k, v in sorted(pose.per_tag_rms_px.items())),
         'reference_tags_used: [%s]' % ', '.join(str(i) for i in pose.tags_used),
+        'reference_tags_not_seen: [%s]' % ', '.join(str(i) for i in pose.tags_missing),
     ]
     if pose.position_std_m:
         lines.append('position_std_m: [%s]' % ', '.join(_f(v, 6) for v in pose.position_std_m))
@@ -527,6 +534,7 @@ def parse_camera_pose(doc, path='camera pose'):
                       position_std_m=tuple(doc.get('position_std_m') or ()),
                       rotation_std_deg=tuple(doc.get('rotation_std_deg') or ()),
                       tags_used=tuple(doc.get('reference_tags_used') or ()),
+                      tags_missing=tuple(doc.get('reference_tags_not_seen') or ()),
                       intrinsics=intr,
                       distortion=tuple((i or {}).get('D') or ()) if isinstance(i, dict) else ())
 
