@@ -18,6 +18,10 @@ Rows:
       its slot for 5 s) per event, both in simulated time, from each case's report.json.
   the e-puck2 driver: benchmarks/driver.py (latency, rates for 4 and 8 robots, watchdog,
       reconnection, E4 in hil against ideal mode).
+  the overhead localization: benchmarks/localization.py (ROS-free): accuracy of ours (floor-plane
+      method) against the apriltag_ros / ar_track_alvar baseline (one PnP solution, yaw from
+      Euler angles) on the same rendered frames, per corner source, and detection speed.
+      ``--localization``: these rows alone (with ``--quick``: fewer frames).
 """
 import contextlib
 import json
@@ -304,14 +308,28 @@ def bench_driver_only():
         bench_driver(env, row, quick='--quick' in sys.argv)
 
 
+def bench_localization_rows():
+    """The overhead localization's rows (ROS-free; needs cv2, else one row says so)."""
+    try:
+        from localization import bench_localization
+    except ImportError as e:
+        row('overhead localization', 'skipped', '', 'cannot import: %s' % e)
+        return
+    bench_localization(row, quick='--quick' in sys.argv)
+
+
 def main():
     print('Benchmarks on %d cores (%s)' % (os.cpu_count(), ' '.join(os.uname()[2:3])))
     print(HEADER)
     try:
+        if '--localization' in sys.argv:    # the localization's rows alone
+            bench_localization_rows()
+            return
         bench_pure()
         if '--driver' in sys.argv:          # the driver's rows alone
             bench_driver_only()
             return
+        bench_localization_rows()
         bench_ros()
         if '--quick' not in sys.argv:
             bench_s4()
