@@ -102,18 +102,19 @@ def _crop_detect(det, cam, img, robots):
     return dets
 
 
-def accuracy(frames=40, log=print):
+def accuracy(frames=40, log=print, use_apriltag_lib=True):
     """{method: dict(pos (mm array), head (deg array), missed, poses, cpu_ms)} over the same
     frames; method names 'ours <corners>' and 'baseline <corners>'."""
     cam, data = accuracy_frames(frames)
     roster = [RobotTag('r%d' % i, i) for i in IDS]
     loc = Localizer(cam, roster, TAG_SIZE, TAG_HEIGHT)
     sources = {r: TagDetector(r) for r in ('lines', 'none', 'subpix', 'contour')}
-    if apriltag_lib.available():
+    if use_apriltag_lib and apriltag_lib.available():
         sources['apriltag-lib'] = apriltag_lib.AprilTagLibDetector(nthreads=1,
                                                                    quad_decimate=2.0)
     else:
-        log('pupil-apriltags not importable: no AprilTag library rows')
+        log('no AprilTag library rows: %s' % ('pupil-apriltags does not import' if
+                                              use_apriltag_lib else 'left out'))
     sources['cv-apriltag-crop'] = TagDetector('apriltag')
     crop_frames = max(3, frames // 8)
     baselines = ('lines', 'subpix', 'apriltag-lib')
@@ -203,11 +204,14 @@ def speed_rows(row, frames):
                 '%.2f found/frame' % found)
 
 
-def bench_localization(row, quick=False):
-    """The localization rows of benchmarks/run.py's table."""
+def bench_localization(row, quick=False, apriltag_lib_rows=True):
+    """The localization rows of benchmarks/run.py's table, through row(what, value, unit,
+    conditions, goal='', met=None)."""
     cv2.setNumThreads(1)
     frames = 12 if quick else 40
-    accuracy_rows(accuracy(frames, log=lambda m: row('loc note', '-', '', m)), row, frames)
+    res = accuracy(frames, log=lambda m: row('loc note', '-', '', m),
+                   use_apriltag_lib=apriltag_lib_rows)
+    accuracy_rows(res, row, frames)
     speed_rows(row, 5 if quick else 20)
 
 
@@ -218,17 +222,34 @@ def _print_row(what, value, unit, conditions, goal='', met=None):
 
 def main():
     import argparse
+    import json
     ap = argparse.ArgumentParser(description='overhead localization benchmarks')
     ap.add_argument('--frames', type=int, default=None)
     ap.add_argument('--speed-only', action='store_true')
     ap.add_argument('--accuracy-only', action='store_true')
+    ap.add_argument('--rows-json', help='benchmarks/run.py: write its rows to this JSON file')
+    ap.add_argument('--quick', action='store_true', help='with --rows-json: fewer frames')
+    ap.add_argument('--no-apriltag-lib', action='store_true',
+                    help='leave the AprilTag library (pupil-apriltags) out')
     args = ap.parse_args()
     cv2.setNumThreads(1)
+    if args.rows_json:
+        rows = []
+
+        def collect(what, value, unit, conditions, goal='', met=None):
+            rows.append(dict(what=what, value=value, unit=unit, conditions=conditions,
+                             goal=goal, met=met))
+            _print_row(what, value, unit, conditions, goal, met)
+        bench_localization(collect, args.quick, not args.no_apriltag_lib)
+        with open(args.rows_json, 'w') as f:
+            json.dump(rows, f)
+        return
     print('opencv %s, 1 thread%s' % (cv2.__version__, ', pupil-apriltags' if
                                      apriltag_lib.available() else ''))
     if not args.speed_only:
         frames = args.frames or 40
-        accuracy_rows(accuracy(frames), _print_row, frames)
+        accuracy_rows(accuracy(frames, use_apriltag_lib=not args.no_apriltag_lib),
+                      _print_row, frames)
     if not args.accuracy_only:
         speed_rows(_print_row, args.frames or 20)
 

@@ -309,13 +309,26 @@ def bench_driver_only():
 
 
 def bench_localization_rows():
-    """The overhead localization's rows (ROS-free; needs cv2, else one row says so)."""
-    try:
-        from localization import bench_localization
-    except ImportError as e:
-        row('overhead localization', 'skipped', '', 'cannot import: %s' % e)
-        return
-    bench_localization(row, quick='--quick' in sys.argv)
+    """The overhead localization's rows (ROS-free), computed in a child process
+    (benchmarks/localization.py --rows-json): pupil-apriltags' libapriltag segfaulted once in a
+    60-frame run (NOTES.md of overhead_localization), which must not take this table down. If
+    the child dies, it runs again without the AprilTag library, and a row says so."""
+    out = tempfile.mktemp(prefix='fc_bench_loc_', suffix='.json')
+    cmd = [sys.executable, os.path.join(HERE, 'localization.py'), '--rows-json', out] + (
+        ['--quick'] if '--quick' in sys.argv else [])
+    for attempt in (cmd, cmd + ['--no-apriltag-lib']):
+        res = subprocess.run(attempt, check=False, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+        if res.returncode == 0 and os.path.exists(out):
+            with open(out) as f:
+                for r in json.load(f):
+                    row(**r)
+            os.unlink(out)
+            return
+        tail = (res.stdout or '').strip().splitlines()[-1:] or ['no output']
+        row('overhead localization', 'failed', '', 'exit %d%s: %s' % (
+            res.returncode, ' (without the AprilTag library)' if attempt is not cmd else
+            '; again without the AprilTag library', tail[0]))
 
 
 def main():
