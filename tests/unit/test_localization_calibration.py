@@ -96,16 +96,29 @@ def test_calibration_recovers_a_tilted_offset_camera(layout, size, pos_mm, rot_d
         assert dpos <= 5e3 * np.linalg.norm(pose.position_std_m)
 
 
-def test_robots_meet_the_goals_over_the_field_after_calibration():
+@pytest.mark.parametrize('survey_mm', [0.0, 0.5])
+def test_robots_meet_the_goals_over_the_field_after_calibration(survey_mm):
     """The issue's goals over the whole field of view (corners included) with the camera pose
     from the calibration, not the true one: position median <= 1 mm, p99 <= 5 mm; heading
-    p95 <= 0.5 deg, max <= 1.5 deg."""
+    p95 <= 0.5 deg, max <= 1.5 deg. Also with the reference tags surveyed with errors (sigma
+    survey_mm in x and y, a quarter of a degree per mm in theta): robot positions are about as
+    far off as the survey (NOTES.md: 1 mm gives a 0.7-1 mm median, 2 mm gives 1.5-2)."""
     cam = true_camera()
     refs = reference_tags(cam, CORNERS_UV, 0.10)
-    pose = calibrate_image(render_references(cam, refs, seed=5), refs, K1080)
+    img = render_references(cam, refs, seed=5)
+    rng = np.random.default_rng(4)
+    e = survey_mm * 1e-3
+    surveyed = [ReferenceTag(r.id, r.x + rng.normal(0, e), r.y + rng.normal(0, e), r.size,
+                             r.theta + rng.normal(0, math.radians(0.25 * survey_mm)))
+                for r in refs]
+    pose = calibrate_image(img, surveyed, K1080)
+    print('survey sigma %g mm: camera %.2f mm and %.4f deg off, reprojection rms %.3f px'
+          % (survey_mm, np.linalg.norm(pose.position - cam.C) * 1e3,
+             rotation_error_deg(pose.rotation, cam.R), pose.reprojection_rms_px))
     est = pose.camera(K1080)
-    result = run_field(cam, est, passes=3, seed=3)
-    assert_goals(*result, summary('2 deg tilt, calibrated from 4 tags', *result))
+    result = run_field(cam, est, passes=3 if survey_mm == 0 else 1, seed=3)
+    assert_goals(*result, summary('2 deg tilt, calibrated from 4 tags, survey sigma %g mm'
+                                  % survey_mm, *result))
 
 
 def test_calibration_with_lens_distortion():

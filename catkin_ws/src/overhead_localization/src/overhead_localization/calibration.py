@@ -42,7 +42,7 @@ FRAME_ID = 'world'
 CHILD_FRAME_ID = 'overhead_camera'
 MIN_TAGS = 4
 MIN_SPREAD_RATIO = 0.1       # second / first principal spread of the tag centres
-DEFAULT_MAX_RMS_PX = 1.0
+DEFAULT_MAX_RMS_PX = 2.0   # [px]; about 0.7 px per mm of survey error at 2 m, f = 1400 px
 _REF_KEYS = {'id', 'x', 'y', 'size', 'theta', 'theta_deg', 'z'}
 
 
