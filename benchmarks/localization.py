@@ -189,7 +189,7 @@ def accuracy_rows(res, row, frames):
             'deg', cond, '<= 0.5 / <= 1.5',
             (s['head_p95'] <= GOALS['head_p95'] and s['head_max'] <= GOALS['head_max'])
             if judged else None)
-        row(what + ': heading rms, >5deg', '%.3f / %.1f%%' % (s['head_rms'],
+        row(what + ': heading rms/>5deg', '%.3f / %.1f%%' % (s['head_rms'],
                                                                     s['over5']),
             'deg', cond + '; detect %.0f ms cpu/frame' % e['cpu_ms'])
 

@@ -28,7 +28,7 @@ from overhead_localization.camera import Intrinsics, PinholeCamera  # noqa: E402
 from overhead_localization.camera_info import (distort_pixels, gray_from_image,  # noqa: E402
                                                intrinsics_from_camera_info,
                                                load_camera_info_yaml, undistort_pixels)
-from overhead_localization.detect import Detection, TagDetector  # noqa: E402
+from overhead_localization.detect import TagDetector  # noqa: E402
 from overhead_localization.render import RobotView, Scene, render  # noqa: E402
 
 from test_localization_accuracy import (K1080, assert_goals, run_field,  # noqa: E402
