@@ -6,7 +6,13 @@ cited in each module):
   render   synthetic overhead images of tagged robots (tests, benchmarks, the simulator later)
   detect   ArucoDetector with selectable corner refinement (and an edge-line fit), quad checks
   pose     planar pose from the corners by the floor-plane method; the roster's Localizer
+  camera_info   intrinsics and distortion from CameraInfo (or its YAML), undistortion, Image
+                data to a grey numpy image (no cv_bridge)
+  calibration   the camera's pose in world from floor reference tags; the camera-pose YAML
+  apriltag_lib  the AprilTag C library's detector through pupil-apriltags (optional)
+  baseline      apriltag_ros's pose (one PnP solution, yaw from Euler angles), benchmarks only
 
-OpenCV (cv2 with aruco) is imported only inside tags, render and detect functions, so camera
-and pose import without it.
+OpenCV (cv2 with aruco) is imported only inside functions (tags, render, detect, camera_info,
+calibration, baseline), as are yaml and pupil_apriltags, so camera and pose import without
+them.
 """
