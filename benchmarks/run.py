@@ -18,6 +18,10 @@ Rows:
       its slot for 5 s) per event, both in simulated time, from each case's report.json.
   the e-puck2 driver: benchmarks/driver.py (latency, rates for 4 and 8 robots, watchdog,
       reconnection, E4 in hil against ideal mode).
+  the overhead localization: benchmarks/localization.py (ROS-free): accuracy of ours (floor-plane
+      method) against the apriltag_ros / ar_track_alvar baseline (one PnP solution, yaw from
+      Euler angles) on the same rendered frames, per corner source, and detection speed.
+      ``--localization``: these rows alone (with ``--quick``: fewer frames).
 """
 import contextlib
 import json
@@ -304,14 +308,41 @@ def bench_driver_only():
         bench_driver(env, row, quick='--quick' in sys.argv)
 
 
+def bench_localization_rows():
+    """The overhead localization's rows (ROS-free), computed in a child process
+    (benchmarks/localization.py --rows-json): pupil-apriltags' libapriltag segfaulted once in a
+    60-frame run (NOTES.md of overhead_localization), which must not take this table down. If
+    the child dies, it runs again without the AprilTag library, and a row says so."""
+    out = tempfile.mktemp(prefix='fc_bench_loc_', suffix='.json')
+    cmd = [sys.executable, os.path.join(HERE, 'localization.py'), '--rows-json', out] + (
+        ['--quick'] if '--quick' in sys.argv else [])
+    for attempt in (cmd, cmd + ['--no-apriltag-lib']):
+        res = subprocess.run(attempt, check=False, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+        if res.returncode == 0 and os.path.exists(out):
+            with open(out) as f:
+                for r in json.load(f):
+                    row(**r)
+            os.unlink(out)
+            return
+        tail = (res.stdout or '').strip().splitlines()[-1:] or ['no output']
+        row('overhead localization', 'failed', '', 'exit %d%s: %s' % (
+            res.returncode, ' (without the AprilTag library)' if attempt is not cmd else
+            '; again without the AprilTag library', tail[0]))
+
+
 def main():
     print('Benchmarks on %d cores (%s)' % (os.cpu_count(), ' '.join(os.uname()[2:3])))
     print(HEADER)
     try:
+        if '--localization' in sys.argv:    # the localization's rows alone
+            bench_localization_rows()
+            return
         bench_pure()
         if '--driver' in sys.argv:          # the driver's rows alone
             bench_driver_only()
             return
+        bench_localization_rows()
         bench_ros()
         if '--quick' not in sys.argv:
             bench_s4()
