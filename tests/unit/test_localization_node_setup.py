@@ -4,8 +4,7 @@ import math
 import pytest
 
 from overhead_localization.camera import Intrinsics
-from overhead_localization.node_setup import PoseSource, intrinsics_from_camera_info, \
-    roster_from_params
+from overhead_localization.node_setup import PoseSource, roster_from_params
 
 
 def test_the_roster_from_the_nodes_parameters():
@@ -41,14 +40,3 @@ def test_the_camera_pose_by_hand_and_the_errors_of_its_sources():
         PoseSource.from_params('cam.yaml', {'position': [0, 0, 2]}, None)
     with pytest.raises(ValueError, match='~camera_pose.roll: unknown key'):
         PoseSource.from_params('', {'position': [0, 0, 2], 'roll': 1}, None)
-
-
-def test_intrinsics_from_camera_info():
-    intr, dist = intrinsics_from_camera_info([1400, 0, 959.5, 0, 1400, 539.5, 0, 0, 1],
-                                             [0] * 5, 1920, 1080)
-    assert intr == Intrinsics.centred(1920, 1080, 1400.0) and dist is None
-    _, dist = intrinsics_from_camera_info([1400, 0, 959.5, 0, 1400, 539.5, 0, 0, 1],
-                                          [0.1, 0, 0, 0, 0], 1920, 1080)
-    assert dist == [0.1, 0, 0, 0, 0]
-    with pytest.raises(ValueError, match='not a calibrated camera'):
-        intrinsics_from_camera_info([0] * 9, [], 1920, 1080)

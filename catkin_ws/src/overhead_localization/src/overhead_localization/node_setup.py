@@ -97,39 +97,29 @@ class PoseSource:
         return 'to calibrate from %d reference tags' % len(self.references)
 
     def quality(self):
-        if self.result is not None:
-            return ' (calibrated from reference tags %s, reprojection rms %.3f px)' % (
-                ' '.join(str(i) for i in self.result.ids), self.result.rms_px)
+        r = self.result
+        if r is not None:
+            return ' (calibrated from reference tags %s, reprojection rms %.3f px, tilt %.3f deg%s)' \
+                % (' '.join(str(i) for i in r.tags_used), r.reprojection_rms_px, r.tilt_deg,
+                   '; not seen: %s' % ' '.join(str(i) for i in r.tags_missing)
+                   if r.tags_missing else '')
         return ''
 
     def camera(self, intrinsics, distortion, gray):
         """The PinholeCamera; from references, calibrated on image ``gray`` (ValueError when
         it cannot be: the next image may do)."""
+        from . import calibration
         if self.file:
-            from . import calibration
-            return calibration.load_camera(self.file, intrinsics)
+            return calibration.load_camera_pose(self.file, intrinsics)
         if self.by_hand:
             p = self.by_hand
             x, y, z = (float(v) for v in p['position'])
             tx, ty = (float(v) for v in p.get('tilt_deg', (0.0, 0.0)))
             return PinholeCamera.overhead(intrinsics, z, x, y, tx, ty, float(p.get('yaw_deg', 0)))
-        from . import calibration
-        self.result = calibration.calibrate(gray, intrinsics, distortion,
-                                            calibration.parse_reference_tags(self.references))
-        return self.result.camera
-
-
-def intrinsics_from_camera_info(K, D, width, height):
-    """(Intrinsics, distortion coefficients or None when all zero) from CameraInfo's K
-    (row-major 3 x 3) and D (plumb_bob)."""
-    from .camera import Intrinsics
-    K = [float(v) for v in K]
-    if len(K) != 9 or K[0] <= 0 or K[4] <= 0:
-        raise ValueError('K = %r: not a calibrated camera. Fix: publish the intrinsics in '
-                         'camera_info (camera_calibration)' % (K,))
-    D = [float(v) for v in (D or ())]
-    return (Intrinsics(K[0], K[4], K[2], K[5], int(width), int(height)),
-            D if any(D) else None)
+        self.result = calibration.calibrate_image(
+            gray, calibration.parse_reference_tags(self.references, '~reference_tags'),
+            intrinsics, distortion)
+        return self.result.camera(intrinsics)
 
 
 @dataclass
