@@ -6,8 +6,7 @@ import math
 import numpy as np
 import pytest
 
-cv2 = pytest.importorskip('cv2', reason='needs opencv-python-headless (pin in '
-                          'catkin_ws/src/overhead_localization/NOTES.md)')
+import cv2  # noqa: E402 (opencv-python-headless, pinned in requirements.txt)
 
 from overhead_localization import apriltag_lib  # noqa: E402
 from overhead_localization.baseline import baseline_pose, euler_sxyz  # noqa: E402

@@ -14,9 +14,8 @@ import sys
 import numpy as np
 import pytest
 
-cv2 = pytest.importorskip('cv2', reason='needs opencv-python-headless (pin in '
-                          'catkin_ws/src/overhead_localization/NOTES.md)')
-yaml = pytest.importorskip('yaml')
+import cv2  # noqa: E402 (opencv-python-headless, pinned in requirements.txt)
+import yaml  # noqa: E402
 
 from overhead_localization.calibration import (CalibrationError, CameraPose,  # noqa: E402
                                                ReferenceTag, calibrate_from_detections,

@@ -5,8 +5,7 @@ import math
 import numpy as np
 import pytest
 
-cv2 = pytest.importorskip('cv2', reason='needs opencv-python-headless (pin in '
-                          'catkin_ws/src/overhead_localization/NOTES.md)')
+import cv2  # noqa: E402 (opencv-python-headless, pinned in requirements.txt)
 
 from overhead_localization.camera import Intrinsics, PinholeCamera  # noqa: E402
 from overhead_localization.detect import (QuadLimits, TagDetector, check_quad,  # noqa: E402

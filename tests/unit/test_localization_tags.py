@@ -6,11 +6,13 @@ import os
 import numpy as np
 import pytest
 
-cv2 = pytest.importorskip('cv2', reason='needs opencv-python-headless (pin in '
-                          'catkin_ws/src/overhead_localization/NOTES.md)')
+import cv2  # noqa: E402 (opencv-python-headless, pinned in requirements.txt)
 
 from overhead_localization.tags import TAG36H11_IDS, official_png_name, tag_bitmap  # noqa: E402
 
+# Five official images travel with the tests (tests/data/tag36h11, with their BSD licence);
+# the whole set (every id) is read from shared/data beside the clone when it is there.
+VENDORED = os.path.join(os.path.dirname(__file__), '..', 'data', 'tag36h11')
 OFFICIAL = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'shared', 'data',
                         'apriltag-imgs', 'tag36h11')
 if not os.path.isdir(OFFICIAL):      # a worktree sits beside the main clone
@@ -18,21 +20,21 @@ if not os.path.isdir(OFFICIAL):      # a worktree sits beside the main clone
 needs_official = pytest.mark.skipif(
     not os.path.isdir(OFFICIAL),
     reason='the official images (shared/data/apriltag-imgs/tag36h11) are not beside this '
-           'clone: a user clone has no ../shared')
+           'clone: a user clone has no ../shared (tests/data/tag36h11 has five of them)')
 
 
-def official(tag_id):
-    png = cv2.imread(os.path.join(OFFICIAL, official_png_name(tag_id)), cv2.IMREAD_UNCHANGED)
+def official(tag_id, folder=None):
+    folder = folder or (OFFICIAL if os.path.isdir(OFFICIAL) else VENDORED)
+    png = cv2.imread(os.path.join(folder, official_png_name(tag_id)), cv2.IMREAD_UNCHANGED)
     assert png is not None and png.shape == (10, 10, 4)
     assert np.all(png[..., 3] == 255), 'tag36h11 PNGs are opaque'
     assert np.all(png[..., 0] == png[..., 1]) and np.all(png[..., 1] == png[..., 2])
     return png[..., 0]
 
 
-@needs_official
 @pytest.mark.parametrize('tag_id', [0, 1, 7, 100, 586])
 def test_bitmap_is_the_official_image(tag_id):
-    assert np.array_equal(tag_bitmap(tag_id), official(tag_id))
+    assert np.array_equal(tag_bitmap(tag_id), official(tag_id, VENDORED))
 
 
 @needs_official
