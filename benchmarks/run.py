@@ -21,7 +21,9 @@ Rows:
   the overhead localization: benchmarks/localization.py (ROS-free): accuracy of ours (floor-plane
       method) against the apriltag_ros / ar_track_alvar baseline (one PnP solution, yaw from
       Euler angles) on the same rendered frames, per corner source, and detection speed.
-      ``--localization``: these rows alone (with ``--quick``: fewer frames).
+      ``--localization``: these rows alone (with ``--quick``: fewer frames); then through ROS
+      (benchmarks/localization_node.py): image stamp -> TF of the node, and E4 in camera mode
+      against ideal mode (not with ``--quick``).
 """
 import contextlib
 import json
@@ -37,6 +39,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', 'tests'))
 from harness import RosEnv  # noqa: E402
 from driver import bench_driver  # noqa: E402
+from localization_node import bench_e4_camera, bench_stamp_to_tf  # noqa: E402
 
 ROWS = []
 
@@ -260,6 +263,7 @@ def bench_ros():
                 'no escalation' if clean else 'roslaunch ESCALATED to SIGTERM/SIGKILL'),
             '< 15, no escalation', bool(took < 15.0 and clean))
         bench_driver(env, row, quick='--quick' in sys.argv)
+        bench_stamp_to_tf(env, row)
 
 
 def bench_s4():
@@ -337,6 +341,10 @@ def main():
     try:
         if '--localization' in sys.argv:    # the localization's rows alone
             bench_localization_rows()
+            with bench_master() as env:
+                bench_stamp_to_tf(env, row)
+            if '--quick' not in sys.argv:
+                bench_e4_camera(row)
             return
         bench_pure()
         if '--driver' in sys.argv:          # the driver's rows alone
@@ -347,6 +355,7 @@ def main():
         if '--quick' not in sys.argv:
             bench_s4()
             bench_s4_failures()
+            bench_e4_camera(row)
     finally:
         write_results()
 
