@@ -23,11 +23,11 @@ import math
 from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
+from formation_control.roster import TAG36H11_CODES
 from formation_control.schema import ScenarioError, check_keys, fail, number
 
 CAMERA_KEYS = {'position', 'tilt_deg', 'yaw_deg', 'resolution', 'f', 'rate', 'blur', 'noise',
                'exposure', 'seed', 'reference_tags', 'calibrate'}
-TAG36H11_CODES = 587
 REFERENCE_IDS = tuple(range(TAG36H11_CODES - 4, TAG36H11_CODES))   # 583..586
 REFERENCE_SPREAD = 0.7   # of the half field of view, where the default reference tags lie
 
