@@ -6,7 +6,7 @@ STAMP := catkin_ws/devel/setup.bash
 RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
 PYTEST_ARGS ?=
 
-.PHONY: setup test test-unit test-ros bench demo soak scenarios clean
+.PHONY: setup test test-unit test-ros bench demo soak scenarios check-bag clean
 SEED ?= 1
 
 setup:
@@ -40,6 +40,14 @@ soak: $(STAMP)
 	mkdir -p out/soak
 	$(RUN) rosrun formation_sim make_soak --seed $(SEED) --duration 1800 --out out/soak/soak.yaml \
 	  && rosrun formation_sim run_scenario out/soak/soak.yaml --out out/soak
+
+# A recorded run (the runner's, bags/, or a team's own rosbag record) checked and summarised.
+BAG ?=
+SCENARIO ?=
+OUT ?=
+check-bag: $(STAMP)
+	@if [ -z "$(BAG)" ]; then echo 'check-bag: no bag. Fix: make check-bag BAG=path/to/run.bag [SCENARIO=file] [OUT=dir]' >&2; exit 2; fi
+	$(RUN) rosrun formation_sim check_bag '$(BAG)' $(if $(SCENARIO),--scenario '$(SCENARIO)') $(if $(OUT),--out '$(OUT)')
 
 clean:
 	rm -rf catkin_ws/build catkin_ws/devel $(VENV) .pytest_cache

@@ -9,7 +9,10 @@ ROS-free modules:
   sim_config     the simulator's options: parameter, else the scenario's sim:, else the default
   simulator      the simulator's loop without ROS
   sim_messages   its outputs as ROS messages (message packages only)
-  runlog         a recorded run.bag as arrays (rosbag's reader, no master)
+  bagio          reading a ROS 1 bag without ROS (the rosbags library), stamps, bad input
+  runlog         a recorded run.bag as arrays (through bagio)
+  bagcheck       check_bag: a user's recorded run checked and summarised (make check-bag)
+  replay         recorded inputs fed to the controller and role-manager cores (replay tests)
   metrics        slot, tracking and distance errors, re-formation, detection latency, checks
   report         report.json of a run: metrics, the scenario's checks, role changes
   plots          paths, errors and inputs, roles, minimum distance (matplotlib)
@@ -18,5 +21,5 @@ ROS-free modules:
   processes      free ports and process-group stop for the runner, tests and benchmarks
 ROS side:
   runner         runs a scenario: its own master, rosbag, team.launch, events, then report
-Nodes: sim, run_scenario, make_soak, monitor.
+Nodes: sim, run_scenario, make_soak, monitor, check_bag.
 """

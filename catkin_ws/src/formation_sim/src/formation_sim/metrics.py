@@ -36,6 +36,12 @@ MIN_RECORDED = 0.5   # a window check needs ground truth of the team over this s
 EPS = 1e-6           # [s] stamps are floats of simulated time
 
 
+def gap_bound(dt):
+    """[s] the longest gap between samples of period ``dt`` [s] that counts as recorded
+    (interpolated across): GT_GAP, or three periods if longer."""
+    return max(GT_GAP, 3.0 * dt)
+
+
 def role_tables(run):
     """The recorded role tables as (stamp, epoch, slots, standby), by stamp then epoch."""
     return sorted(run.roles, key=lambda r: (r[0], r[1]))
@@ -116,7 +122,7 @@ class Timeline:
         n, k = len(self.t), len(robots)
         self.x, self.y, self.th = np.zeros((k, n)), np.zeros((k, n)), np.zeros((k, n))
         self.known = np.zeros((k, n), dtype=bool)
-        gap = max(GT_GAP, 3.0 * dt)
+        gap = gap_bound(dt)
         for i, r in enumerate(robots):
             g = run.ground_truth[r]
             if len(g.t) < 2:

@@ -1,8 +1,8 @@
 """The report of a recorded run (no ROS): metrics, the scenario's checks, role changes, detection
 latencies, join and re-formation times; written as report.json beside the run's plots.
 
-``make_report`` works on a loaded ``runlog.Run``; ``analyse`` reads the bag (the rosbag API reads
-it offline, no master needed) and writes report.json and the plots. Beside the bag, the runner
+``make_report`` works on a loaded ``runlog.Run``; ``analyse`` reads the bag (``runlog.load_run``:
+the rosbags library, no ROS, no master) and writes report.json and the plots. Beside the bag, the runner
 may give what it received itself (``Live``): the simulator's last SimStats (its minimum distance
 over every physics step and its contact counts, exact where the bag may have lost messages) and
 the killed robots' last heartbeats.

@@ -1,14 +1,17 @@
 """A recorded run (``run.bag``) as arrays, for metrics and plots.
 
-``load_run`` reads the bag with the rosbag API (no master needed).
+``load_run`` reads the bag through ``bagio`` (the rosbags library: no ROS, no master);
+``run_from_messages`` builds the same ``Run`` from any (topic, message, bag time [s]) stream,
+rosbag's or rosbags' messages alike (stamps through ``bagio.stamp``).
 """
 from dataclasses import dataclass, field
 from typing import Dict, List
 
 import numpy as np
-import rosbag
 
 from formation_control.angles import yaw_from_quaternion
+from formation_sim.bagio import read_messages, stamp
+from formation_sim.recording import SCENARIO_TOPIC
 
 
 @dataclass
@@ -45,40 +48,60 @@ class Run:
     heartbeats: List[tuple] = field(default_factory=list)   # (t, robot, role, epoch, health)
     # /sim/stats: (sim_time, robot_contacts, obstacle_contacts, bounds_exits, min_robot_distance)
     sim_stats: List[tuple] = field(default_factory=list)
+    # each robot's localization (``pose``), v and w NaN: what check_bag measures without
+    # ground truth
+    poses: Dict[str, Track] = field(default_factory=dict)
+    scenario_text: str = ''     # the runner's /run/scenario (the scenario file), if recorded
+
+
+def _track(rows):
+    return Track(*np.array(sorted(rows), dtype=float).reshape(-1, 6).T)
 
 
 def load_run(bag_path, robots):
+    """The ``Run`` of the bag at ``bag_path`` (``bagio.read_messages``) for ``robots``."""
+    return run_from_messages(read_messages(bag_path), robots)
+
+
+def run_from_messages(messages, robots):
+    """The ``Run`` of ``robots`` from (topic, message, bag time [s]) tuples."""
     gt = {r: [] for r in robots}
+    poses = {r: [] for r in robots}
     st = {r: [] for r in robots}
     run = Run()
-    with rosbag.Bag(bag_path) as bag:
-        for topic, msg, stamp in bag.read_messages():
-            parts = topic.strip('/').split('/')
-            if len(parts) == 2 and parts[1] == 'ground_truth' and parts[0] in gt:
-                p, tw = msg.pose.pose, msg.twist.twist
-                q = p.orientation
-                gt[parts[0]].append((msg.header.stamp.to_sec(), p.position.x, p.position.y,
-                                     yaw_from_quaternion(q.x, q.y, q.z, q.w), tw.linear.x,
-                                     tw.angular.z))
-            elif len(parts) == 3 and parts[1:] == ['controller', 'state'] and parts[0] in st:
-                st[parts[0]].append(msg)
-            elif topic == '/team/roles':
-                run.roles.append((msg.header.stamp.to_sec(), msg.epoch, tuple(msg.slots),
-                                  tuple(msg.standby)))
-            elif topic == '/sim/contacts':
-                run.contacts.append((stamp.to_sec(), msg.kind, msg.a, msg.b, msg.distance))
-            elif topic == '/sim/stats':
-                run.sim_stats.append((msg.sim_time, msg.robot_contacts, msg.obstacle_contacts,
-                                      msg.bounds_exits, msg.min_robot_distance))
-            elif topic == '/team/heartbeat':
-                run.heartbeats.append((msg.header.stamp.to_sec(), msg.robot, msg.role, msg.epoch,
-                                       msg.health))
+    for topic, msg, t_bag in messages:
+        parts = topic.strip('/').split('/')
+        if len(parts) == 2 and parts[1] == 'ground_truth' and parts[0] in gt:
+            p, tw = msg.pose.pose, msg.twist.twist
+            q = p.orientation
+            gt[parts[0]].append((stamp(msg.header.stamp), p.position.x, p.position.y,
+                                 yaw_from_quaternion(q.x, q.y, q.z, q.w), tw.linear.x,
+                                 tw.angular.z))
+        elif len(parts) == 2 and parts[1] == 'pose' and parts[0] in poses:
+            p, q = msg.pose.position, msg.pose.orientation
+            poses[parts[0]].append((stamp(msg.header.stamp), p.x, p.y,
+                                    yaw_from_quaternion(q.x, q.y, q.z, q.w), np.nan, np.nan))
+        elif len(parts) == 3 and parts[1:] == ['controller', 'state'] and parts[0] in st:
+            st[parts[0]].append(msg)
+        elif topic == '/team/roles':
+            run.roles.append((stamp(msg.header.stamp), msg.epoch, tuple(msg.slots),
+                              tuple(msg.standby)))
+        elif topic == '/sim/contacts':
+            run.contacts.append((t_bag, msg.kind, msg.a, msg.b, msg.distance))
+        elif topic == '/sim/stats':
+            run.sim_stats.append((msg.sim_time, msg.robot_contacts, msg.obstacle_contacts,
+                                  msg.bounds_exits, msg.min_robot_distance))
+        elif topic == '/team/heartbeat':
+            run.heartbeats.append((stamp(msg.header.stamp), msg.robot, msg.role, msg.epoch,
+                                   msg.health))
+        elif topic == SCENARIO_TOPIC:
+            run.scenario_text = msg.data
     for r in robots:
-        a = np.array(sorted(gt[r]), dtype=float).reshape(-1, 6)
-        run.ground_truth[r] = Track(*a.T)
-        m = sorted(st[r], key=lambda s: s.header.stamp.to_sec())
+        run.ground_truth[r] = _track(gt[r])
+        run.poses[r] = _track(poses[r])
+        m = sorted(st[r], key=lambda s: stamp(s.header.stamp))
         run.states[r] = States(
-            t=np.array([s.header.stamp.to_sec() for s in m]), role=np.array([s.role for s in m]),
+            t=np.array([stamp(s.header.stamp) for s in m]), role=np.array([s.role for s in m]),
             epoch=np.array([s.epoch for s in m]), mode=[s.mode for s in m],
             obstacle=[s.obstacle for s in m], ex=np.array([s.ex for s in m]),
             ey=np.array([s.ey for s in m]), eth=np.array([s.eth for s in m]),

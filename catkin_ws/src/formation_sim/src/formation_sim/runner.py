@@ -21,7 +21,7 @@ import rosgraph
 import rosnode
 import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, String
 from std_srvs.srv import Empty
 
 from formation_control import ros_node
@@ -29,6 +29,8 @@ from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
 from formation_sim.msg import SimStats
 from formation_sim.processes import free_port, stop_group
+from formation_sim import recording
+from formation_sim.recording import BAG_COMPRESSION, BAG_TOPICS, SCENARIO_TOPIC
 from formation_sim.report import Live
 from formation_sim.srv import RobotFault
 
@@ -37,9 +39,6 @@ from formation_sim.srv import RobotFault
 REPO = os.path.normpath(os.path.join(PACKAGE_DIR, '..', '..', '..'))
 TEAM_LAUNCH = os.path.join(REPO, 'launch', 'team.launch')
 ROBOT_LAUNCH = os.path.join(REPO, 'launch', 'robot.launch')
-RECORDED = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/tf', '/sim/contacts',
-            '/sim/stats', '/rosout']
-RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state']
 JOIN_WAIT = 30.0     # [s of wall time] with time paused, for the role manager to take a robot back
 
 
@@ -72,8 +71,14 @@ def check_launch_files():
 class Runner:
     """One run of scenario ``scn`` with its logs, ROS home and bag in folder ``out``."""
 
-    def __init__(self, scn, out, speedup, clock_period, quiet, sim='true'):
+    def __init__(self, scn, out, speedup, clock_period, quiet, sim='true', bag_topics='all',
+                 bag_compression='none'):
+        if bag_topics not in BAG_TOPICS or bag_compression not in BAG_COMPRESSION:
+            raise ValueError('bag_topics must be one of %s and bag_compression one of %s, got '
+                             '%r, %r' % (sorted(BAG_TOPICS), BAG_COMPRESSION, bag_topics,
+                                         bag_compression))
         self.scn, self.out, self.quiet, self.sim = scn, out, quiet, sim
+        self.bag_topics, self.bag_compression = bag_topics, bag_compression
         self.speedup, self.clock_period = speedup, clock_period
         self.procs = []
         self.env = dict(os.environ)
@@ -197,16 +202,28 @@ class Runner:
         rospy.Subscriber('/sim/stats', SimStats, self.on_stats, queue_size=10)
         rospy.Subscriber('/team/roles', RoleTable, self.on_roles, queue_size=10)
         self.pause_pub = rospy.Publisher('/sim/pause_at', Float64, queue_size=1, latch=True)
+        # the scenario in the bag itself, so that check_bag needs nothing beside it
+        self.scenario_pub = rospy.Publisher(SCENARIO_TOPIC, String, queue_size=1, latch=True)
+        with open(self.scn.source) as f:
+            self.scenario_pub.publish(String(f.read()))
         bag = os.path.join(self.out, 'run.bag')
-        topics = list(RECORDED)
-        for r in self.scn.robots:
-            topics += ['/%s/%s' % (r, t) for t in RECORDED_PER_ROBOT]
+        topics = recording.bag_topics(self.bag_topics, self.scn.robots)
+        self.bag = bag
         self.start(['rosbag', 'record', '-O', bag, '__name:=recorder'] + topics, 'rosbag')
+        # subscribed before the team starts: the role manager's start, from the robots' first
+        # heartbeats while time is held at 0, is then in the bag (the replay tests read it)
+        self.wait(self.recorder_subscribed, 30, 'rosbag record to subscribe')
         self.start(['roslaunch', TEAM_LAUNCH, 'scenario:=' + self.scn.source,
                     'start_paused:=true', 'speedup:=%g' % self.speedup,
                     'clock_period:=%g' % self.clock_period, 'sync:=true', 'sim:=' + self.sim],
                    'team')
         return bag
+
+    @staticmethod
+    def recorder_subscribed():
+        """Whether /recorder is registered as a subscriber of /team/heartbeat."""
+        subs = dict(rosgraph.Master('/scenario_runner').getSystemState()[1])
+        return '/recorder' in subs.get('/team/heartbeat', [])
 
     def wait_for_team(self):
         self.wait(lambda: self.stats is not None, 60, 'the simulator')
@@ -240,6 +257,23 @@ class Runner:
                 stop_group(p, 30)        # SIGINT: rosbag closes the bag properly
         rospy.signal_shutdown('scenario done')
         self.shutdown()
+        self.compress_bag()
+
+    def compress_bag(self):
+        """Compress the bag once the run is over (``rosbag compress``), not while recording:
+        ``rosbag record --bz2`` on 2 loaded cores lost bursts of every topic (0.4 s of S4 at
+        once, heartbeats included), which the replay tests cannot do without."""
+        if self.bag_compression == 'none':
+            return
+        log = open(os.path.join(self.out, 'logs', 'rosbag_compress.log'), 'ab')
+        code = subprocess.call(['rosbag', 'compress', '-q', '-f', '--' + self.bag_compression,
+                                self.bag], env=self.env, stdout=log, stderr=subprocess.STDOUT)
+        if code != 0:
+            raise RuntimeError('rosbag compress --%s %s failed (code %d); see %s' % (
+                self.bag_compression, self.bag, code, log.name))
+        orig = self.bag[:-len('.bag')] + '.orig.bag'
+        if os.path.exists(orig):
+            os.remove(orig)
 
     def progress_until(self, t_stop):
         last = 0.0

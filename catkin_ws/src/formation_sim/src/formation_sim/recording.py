@@ -1,0 +1,25 @@
+"""What a run's bag records (no ROS): the runner's topic sets (``run_scenario --bag-topics``,
+``--bag-compression``) and the topics check_bag requires of any bag.
+
+'all' is what the runner always recorded (INTERFACE.md "Scenarios": every robot's ground_truth,
+pose and mobile_base/cmd_vel, /team/roles, /team/heartbeat, /team/leader_state, /tf); 'minimal'
+leaves out /tf and /rosout (rviz, logs), which nothing reads back: what the report, check_bag
+and the replay tests read (``report``, ``bagcheck``, ``replay``).
+"""
+SCENARIO_TOPIC = '/run/scenario'   # std_msgs/String, latched by the runner: the scenario file
+RECORDED_MINIMAL = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/sim/contacts',
+                    '/sim/stats', SCENARIO_TOPIC]
+RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state',
+                      'driver/status']
+BAG_TOPICS = {'all': RECORDED_MINIMAL + ['/tf', '/rosout'], 'minimal': RECORDED_MINIMAL}
+BAG_COMPRESSION = ('none', 'lz4', 'bz2')     # rosbag compress --lz4 / --bz2, after the run
+# check_bag: without these a bag is not a run of the team (and per robot pose or ground_truth)
+TEAM_TOPICS = ['/team/roles', '/team/heartbeat']
+
+
+def bag_topics(which, robots):
+    """The topics to record for ``which`` ('all' or 'minimal') and ``robots``."""
+    if which not in BAG_TOPICS:
+        raise ValueError('bag topics %r: not one of %s' % (which, sorted(BAG_TOPICS)))
+    return list(BAG_TOPICS[which]) + ['/%s/%s' % (r, t) for r in robots
+                                      for t in RECORDED_PER_ROBOT]
