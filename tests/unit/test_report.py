@@ -1,5 +1,5 @@
 """The report of a small recorded run (tests/data/small_kill.bag, from small_kill.yaml: three
-robots, robot1 killed at t = 12 s), read offline with the rosbag API: no master."""
+robots, robot1 killed at t = 12 s), read offline (formation_sim.bagio, the rosbags library): no ROS."""
 import dataclasses
 import json
 import os
