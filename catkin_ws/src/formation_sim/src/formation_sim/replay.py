@@ -38,7 +38,11 @@ sees, with the heartbeats received so far; in lockstep (wall grace 0) the simula
 move on only once the heartbeats of a tick have been read. The replay polls at every multiple
 of the scenario's clock period (``sim.clock_period``, the runner's default 0.02 s) and at
 every heartbeat stamp, with every heartbeat stamped up to then, and compares the sequence of
-tables (epoch, slots, standby, mode) with the recorded ``/team/roles``.
+tables (epoch, slots, standby, mode) with the recorded ``/team/roles``. The team's start is
+decided from the robots' first heartbeats while time is held at 0, before rosbag has linked
+to every robot, so a bag seldom holds them all (``start_recorded``); without them the
+replayed manager starts the way a respawned one does (one failure timeout of listening, then
+the table rebuilt from the heartbeats' roles and epochs): the same table, stamped later.
 """
 import bisect
 import math
@@ -258,6 +262,14 @@ def replay_role_manager(rec, scn, factory=RoleManager):
             made = [core.start(now)[0]] if core.should_start(now) else []
         out += [Table(now, tb.epoch, tuple(tb.slots), tuple(tb.standby), tb.mode) for tb in made]
     return out
+
+
+def start_recorded(rec, robots):
+    """Whether the bag holds a fresh heartbeat (no role, epoch 0) of every one of ``robots``
+    up to the first role table: what the role manager started the team from."""
+    first = min(tb.stamp for tb in rec.tables)
+    fresh = {b[1] for b in rec.beats if b[0] <= first + EPS and b[2] < 0 and b[3] == 0}
+    return set(robots) <= fresh
 
 
 def recorded_tables(rec):

@@ -210,20 +210,11 @@ class Runner:
         topics = recording.bag_topics(self.bag_topics, self.scn.robots)
         self.bag = bag
         self.start(['rosbag', 'record', '-O', bag, '__name:=recorder'] + topics, 'rosbag')
-        # subscribed before the team starts: the role manager's start, from the robots' first
-        # heartbeats while time is held at 0, is then in the bag (the replay tests read it)
-        self.wait(self.recorder_subscribed, 30, 'rosbag record to subscribe')
         self.start(['roslaunch', TEAM_LAUNCH, 'scenario:=' + self.scn.source,
                     'start_paused:=true', 'speedup:=%g' % self.speedup,
                     'clock_period:=%g' % self.clock_period, 'sync:=true', 'sim:=' + self.sim],
                    'team')
         return bag
-
-    @staticmethod
-    def recorder_subscribed():
-        """Whether /recorder is registered as a subscriber of /team/heartbeat."""
-        subs = dict(rosgraph.Master('/scenario_runner').getSystemState()[1])
-        return '/recorder' in subs.get('/team/heartbeat', [])
 
     def wait_for_team(self):
         self.wait(lambda: self.stats is not None, 60, 'the simulator')
