@@ -16,6 +16,9 @@ Rows:
   S4 failure cases (thesis section 4.3): detection latency (last heartbeat of the killed robot
       to the first role table without it) and re-formation time (every follower within 5 cm of
       its slot for 5 s) per event, both in simulated time, from each case's report.json.
+  bags/: each recorded bag's size and all of them (issue 13: at most 5 MB each, 20 MB in all),
+      and the replay of the S4 bag through the controller cores (formation_sim.replay):
+      simulated seconds of the 4-robot team replayed per wall second, reading excluded;
   the e-puck2 driver: benchmarks/driver.py (latency, rates for 4 and 8 robots, watchdog,
       reconnection, E4 in hil against ideal mode).
 """
@@ -92,6 +95,31 @@ def bench_pure():
         c.step(10.0 + k * 1e-3, pose, 1, leader, 10.0, obs)
     row('controller update (follower)', '%.1f' % ((time.perf_counter() - t0) / n * 1e6), 'us',
         'FormationController.step, 3 robot obstacles')
+
+
+BAGS = os.path.join(HERE, '..', 'bags')
+
+
+def bench_bags():
+    from formation_sim import replay
+    from formation_sim.bagcheck import load_scenario
+    from formation_sim.bagio import topics
+    names = sorted(f for f in os.listdir(BAGS) if f.endswith('.bag'))
+    mb = {f: os.path.getsize(os.path.join(BAGS, f)) / 2 ** 20 for f in names}
+    for f in names:
+        row('bag size, bags/%s' % f, '%.2f' % mb[f], 'MB', 'bz2, --bag-topics minimal',
+            '<= 5', mb[f] <= 5.0)
+    row('bag size, bags/ in all', '%.2f' % sum(mb.values()), 'MB', '%d bags' % len(names),
+        '<= 20', sum(mb.values()) <= 20.0)
+    path = os.path.join(BAGS, 's4_leader_failure.bag')
+    scn = load_scenario(path, topics(path))
+    rec = replay.load(path, scn.robots)
+    t0 = time.perf_counter()
+    ticks = sum(len(life) for r in scn.robots for life in replay.replay_controller(rec, scn, r))
+    wall = time.perf_counter() - t0
+    row('replay, S4 bag through the controller cores', '%.1fx' % (scn.duration / wall), '',
+        '%d ticks of %d robots, %g s simulated in %.1f s' % (
+            ticks, len(scn.robots), scn.duration, wall))
 
 
 SUBSCRIBER = r'''
@@ -309,6 +337,7 @@ def main():
     print(HEADER)
     try:
         bench_pure()
+        bench_bags()
         if '--driver' in sys.argv:          # the driver's rows alone
             bench_driver_only()
             return
