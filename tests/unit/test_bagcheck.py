@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from formation_sim import bagcheck
-from formation_sim.bagio import BagError, topics
+from formation_sim.bagio import BagError, stamp, topics
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 S4 = os.path.join(ROOT, 'bags', 's4_leader_failure.bag')
@@ -84,7 +84,7 @@ def test_a_gap_in_localization_is_found(tmp_path):
                                              md5sum=c.digest) for c in reader.connections}
         for c, t, raw in reader.messages():
             msg = reader.deserialize(raw, c.msgtype) if c.topic == '/robot2/pose' else None
-            if msg is not None and 30.0 <= msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec < 32.0:
+            if msg is not None and 30.0 <= stamp(msg.header.stamp) < 32.0:
                 continue        # robot2's localization lost for 2 s
             writer.write(conns[c.id], t, raw)
     rep = bagcheck.check(bag).report

@@ -30,7 +30,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BAGS = os.path.join(ROOT, 'bags')
 NAMES = ['s4_leader_failure', 's3_4_rotate', 'e4_leader_failure_hil']
 TOL = 1e-6          # [m/s], [rad/s]: recorded and replayed commands (issue 13)
-MIN_TICKS = 1800    # ticks of every robot in every bag: at least 60 s at 30 Hz (a leader killed at 60 s)
+MIN_TICKS = 1800    # ticks of each robot in each bag: at least 60 s at 30 Hz (killed at 60 s)
 
 
 def bag_path(name):

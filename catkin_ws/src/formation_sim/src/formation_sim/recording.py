@@ -13,6 +13,7 @@ RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller
                       'driver/status']
 BAG_TOPICS = {'all': RECORDED_MINIMAL + ['/tf', '/rosout'], 'minimal': RECORDED_MINIMAL}
 BAG_COMPRESSION = ('none', 'lz4', 'bz2')     # rosbag compress --lz4 / --bz2, after the run
+CLOCK_PERIOD = 0.02    # [s] the runner's /clock period unless --clock-period or sim.clock_period
 # check_bag: without these a bag is not a run of the team (and per robot pose or ground_truth)
 TEAM_TOPICS = ['/team/roles', '/team/heartbeat']
 

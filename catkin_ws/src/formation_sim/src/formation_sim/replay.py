@@ -57,8 +57,8 @@ from formation_control.posture import LeaderState
 from formation_control.profiles import get_profile
 from formation_control.robot_controller import RobotController
 from formation_sim.bagio import BagError, read_messages, stamp
+from formation_sim.recording import CLOCK_PERIOD
 
-CLOCK_PERIOD = 0.02     # [s] the runner's /clock period unless the scenario gives sim.clock_period
 LIFE_GAP = 1.0          # [s] controller states further apart: the controller was killed between
 STOP = (0.0, 0.0)       # the node's stop command (not OK, shutdown)
 EPS = 1e-9              # [s] stamps are floats of simulated time
@@ -84,7 +84,8 @@ class Recording:
     cmds: Dict[str, List[tuple]] = field(default_factory=lambda: defaultdict(list))
     status: Dict[str, List[tuple]] = field(default_factory=lambda: defaultdict(list))
     leader: List[tuple] = field(default_factory=list)       # (stamp, robot, LeaderState)
-    beats: List[tuple] = field(default_factory=list)    # (stamp, robot, role, epoch, health, reason)
+    # (stamp, robot, role, epoch, health, reason)
+    beats: List[tuple] = field(default_factory=list)
     tables: List[Table] = field(default_factory=list)
 
 
