@@ -9,6 +9,7 @@ ROS-free modules:
   sim_config     the simulator's options: parameter, else the scenario's sim:, else the default
   simulator      the simulator's loop without ROS
   sim_messages   its outputs as ROS messages (message packages only)
+  recording      what a run's bag records (the runner's --bag-topics, --bag-compression)
   bagio          reading a ROS 1 bag without ROS (the rosbags library), stamps, bad input
   runlog         a recorded run.bag as arrays (through bagio)
   bagcheck       check_bag: a user's recorded run checked and summarised (make check-bag)
