@@ -11,7 +11,7 @@ import rosbag
 
 from formation_control import scenario as scenario_mod
 from formation_sim import replay
-from formation_sim.recording import BAG_TOPICS, RECORDED_PER_ROBOT, SCENARIO_TOPIC
+from formation_sim.recording import SCENARIO_TOPIC
 from harness import ROOT
 
 DATA = os.path.join(ROOT, 'tests', 'data')
@@ -32,9 +32,12 @@ def test_minimal_compressed_bag_is_checked_and_replayed(ros_env, tmp_path):
         info = b.get_type_and_topic_info()
         compression = b.get_compression_info().compression
     scn = scenario_mod.load(SMALL_KILL)
-    want = set(BAG_TOPICS['minimal']) - {'/sim/contacts'} | {
-        '/%s/%s' % (r, t) for r in scn.robots for t in RECORDED_PER_ROBOT}
-    assert set(info.topics) == want, set(info.topics) ^ want      # no /tf, no /rosout
+    # what the report, check_bag and the replay read, no /tf, no /rosout (/sim/contacts: none)
+    want = {'/team/roles', '/team/heartbeat', '/team/leader_state', '/sim/stats',
+            SCENARIO_TOPIC} | {'/%s/%s' % (r, t) for r in scn.robots for t in (
+                'ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state',
+                'driver/status')}
+    assert set(info.topics) == want, set(info.topics) ^ want
     assert compression == 'bz2'
     with open(out / 'report.json') as f:
         runner_report = json.load(f)
@@ -51,7 +54,6 @@ def test_minimal_compressed_bag_is_checked_and_replayed(ros_env, tmp_path):
     assert rep['slot_error_max_m'] == runner_report['slot_error_max_m']
     assert list(rep['detection_latency_s'].values()) == pytest.approx(list(
         runner_report['detection_latency_s'].values()), abs=1e-6)
-    assert SCENARIO_TOPIC in info.topics
 
     # the replay reproduces every recorded command and the role tables
     rec = replay.load(str(bag), scn.robots)
