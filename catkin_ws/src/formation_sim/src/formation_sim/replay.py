@@ -5,7 +5,8 @@ controller and of the role manager fed to ``robot_controller.RobotController`` a
 Controller (``replay_controller``). Per tick the node (nodes/controller ``on_pose``) gives its
 core, in this order: the role tables, leader states, other robots' poses and driver statuses
 it has received, then its own pose (``RobotController.on_pose``). The tick protocol (README
-"Tick order") makes that input a function of the recording except in one place:
+"Tick order") makes that input a function of the recording but for two inputs, which
+are taken from what the tick itself reported (the role table and the driver's condition):
 
 * own pose stamped t: every recorded ``/<robot>/pose`` in the robot's life (lockstep: the
   controller answers every pose; its life runs from its first to its last ``controller/state``);
