@@ -1,7 +1,8 @@
 """What a run's bag records (no ROS): the runner's topic sets (``run_scenario --bag-topics``,
 ``--bag-compression``) and the topics check_bag requires of any bag.
 
-'all' is what the runner always recorded (INTERFACE.md "Scenarios": every robot's ground_truth,
+'camera' adds the overhead camera's images and camera_info to 'minimal' (bags/ keeps a short
+camera-mode run for the image replay). 'all' is what the runner always recorded (INTERFACE.md "Scenarios": every robot's ground_truth,
 pose and mobile_base/cmd_vel, /team/roles, /team/heartbeat, /team/leader_state, /tf); 'minimal'
 leaves out /tf and /rosout (rviz, logs), which nothing reads back: what the report, check_bag
 and the replay tests read (``report``, ``bagcheck``, ``replay``).
@@ -12,7 +13,11 @@ RECORDED_MINIMAL = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/si
                     '/sim/stats', SCENARIO_TOPIC, '/overhead_localization/frames']
 RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state',
                       'driver/status']
-BAG_TOPICS = {'all': RECORDED_MINIMAL + ['/tf', '/rosout'], 'minimal': RECORDED_MINIMAL}
+CAMERA_TOPICS = ['/overhead_camera/image_raw', '/overhead_camera/camera_info']
+# 'camera': minimal plus the overhead camera's images (1080p: 2 MB each; a noise-free render
+# compresses to about 7 kB with bz2, a noisy one hardly at all)
+BAG_TOPICS = {'all': RECORDED_MINIMAL + ['/tf', '/rosout'], 'minimal': RECORDED_MINIMAL,
+              'camera': RECORDED_MINIMAL + CAMERA_TOPICS}
 BAG_COMPRESSION = ('none', 'lz4', 'bz2')     # rosbag compress --lz4 / --bz2, after the run
 CLOCK_PERIOD = 0.02    # [s] the runner's /clock period unless --clock-period or sim.clock_period
 # check_bag: without these a bag is not a run of the team (and per robot pose or ground_truth)
