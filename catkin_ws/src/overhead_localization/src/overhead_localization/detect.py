@@ -82,79 +82,121 @@ def _cv2():
     return cv2
 
 
-def _sample(img, pts):
-    """Bilinear samples of img (float32) at pts (... x 2 [px], centres at integers)."""
-    cv2 = _cv2()
-    flat = np.ascontiguousarray(pts.reshape(-1, 2), dtype=np.float32)
-    out = cv2.remap(img, flat[:, 0].reshape(1, -1), flat[:, 1].reshape(1, -1),
-                    interpolation=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    return out.reshape(pts.shape[:-1])
+class _Patches:
+    """The float32 patches (each quad's box plus PATCH_MARGIN px) of a frame stacked in one
+    image, so that all quads' profiles come from one cv2.remap: per-quad remaps cost numpy and
+    OpenCV call overhead, and a float copy of the whole frame costs more than its patches.
+    sample() clamps every point to its own quad's patch (the border replicated)."""
+
+    def __init__(self, gray, quads, margin):
+        h, w = gray.shape[:2]
+        lo = np.floor(quads.min(axis=1)).astype(int) - margin                  # N x 2
+        hi = np.ceil(quads.max(axis=1)).astype(int) + margin + 1
+        lo = np.maximum(lo, 0)
+        hi = np.minimum(hi, (w, h))
+        size = np.maximum(hi - lo, 1)
+        rows = np.concatenate([[0], np.cumsum(size[:, 1])])
+        self.image = np.zeros((int(rows[-1]), int(size[:, 0].max())), np.float32)
+        for i in range(len(quads)):
+            (u0, v0), (u1, v1) = lo[i], hi[i]
+            self.image[rows[i]:rows[i] + v1 - v0, :u1 - u0] = gray[v0:v1, u0:u1]
+        self.shift = (np.column_stack([np.zeros(len(quads)), rows[:-1]]) - lo).astype(float)
+        self.top = (np.column_stack([np.zeros(len(quads)), rows[:-1]])).astype(float)
+        self.bottom = self.top + size - 1
+
+    def sample(self, pts):
+        """Bilinear samples at pts (N x ... x 2 [px] in full-image pixels, centres at
+        integers): quad i's points are read from its own patch."""
+        extra = (1,) * (pts.ndim - 2)
+        shape = (len(pts),) + extra + (2,)
+        # np.minimum/maximum: np.clip with broadcast bounds is several times slower here
+        p = np.minimum(np.maximum(pts + self.shift.reshape(shape), self.top.reshape(shape)),
+                       self.bottom.reshape(shape)).astype(np.float32)
+        flat = p.reshape(1, -1, 2)
+        cv2 = _cv2()
+        out = cv2.remap(self.image, flat[..., 0], flat[..., 1], interpolation=cv2.INTER_LINEAR,
+                        borderMode=cv2.BORDER_REPLICATE)
+        return out.reshape(pts.shape[:-1]).astype(float)
 
 
-def refine_lines(img, corners, iterations=2, min_contrast=20.0):
-    """Corners (4 x 2 [px], any consistent winding) refined by fitting a line to each side of
-    the black square and intersecting neighbours: along each side, at 15..85 % of its length,
-    the dark-to-light edge is found on the side's outward normal where the grey level crosses
-    the mean of the inner (black border) and outer (white border) levels. The profile reaches
-    0.8 of a cell (the black border is one cell wide) either side. Returns None when a side has
-    fewer than 4 usable samples. All four sides are sampled in one cv2.remap per iteration."""
-    c = np.asarray(corners, dtype=float).copy()
-    img = np.asarray(img, dtype=np.float32)
+PATCH_MARGIN = 8     # [px] around a quad's box: the profiles' reach plus the corners' moves
+
+
+def refine_lines_many(gray, quads, iterations=2, min_contrast=20.0):
+    """Corners of many quads (N x 4 x 2 [px], each in a consistent winding) refined at once
+    by fitting a line to each side of the black square and intersecting neighbours; a list of
+    N arrays (4 x 2), None where a quad failed.
+
+    Along each side, at 15..85 % of its length, the dark-to-light edge is found on the side's
+    outward normal where the grey level crosses the mean of the inner (black border) and outer
+    (white border) levels; the profile reaches 0.8 of a cell (the black border is one cell
+    wide) either side, in steps of at most 0.25 px. A quad fails when a side has fewer than 4
+    usable samples, two neighbouring lines are parallel, or a corner moves by more than 3 px
+    in one iteration (not a clean square). Every quad of a frame goes through one set of numpy
+    operations: per-quad calls cost about 1.5 ms each in call overhead alone (NOTES.md)."""
+    c = np.array(quads, dtype=float).reshape(-1, 4, 2)
+    n_quads = len(c)
+    alive = np.ones(n_quads, bool)
+    if n_quads == 0:
+        return []
+    patches = _Patches(gray, c, PATCH_MARGIN)
     for _ in range(iterations):
-        a, b = c, np.roll(c, -1, axis=0)                 # side i runs from corner i to i + 1
-        length = np.hypot(*(b - a).T)
-        t = (b - a) / length[:, None]
-        n = np.column_stack([t[:, 1], -t[:, 0]])
-        n *= np.sign(np.sum(n * ((a + b) / 2 - c.mean(axis=0)), axis=1))[:, None]  # outward
-        reach = min(max(0.8 * length.mean() / 8.0, 1.5), 4.0)
-        d = np.linspace(-reach, reach, int(math.ceil(2 * reach / 0.25)) + 1)
-        f = np.linspace(0.15, 0.85, max(6, int(length.mean() / 1.5)))
-        base = a[:, None, :] + f[None, :, None] * (b - a)[:, None, :]         # 4 x k x 2
-        pts = base[:, :, None, :] + d[None, None, :, None] * n[:, None, None, :]
-        prof = _sample(img, pts)                         # 4 x k x len(d), inside -> outside
+        a, b = c, np.roll(c, -1, axis=1)                 # side i runs from corner i to i + 1
+        length = np.hypot(*np.moveaxis(b - a, -1, 0))                           # N x 4
+        t = (b - a) / np.where(length > 0, length, 1.0)[..., None]
+        n = np.stack([t[..., 1], -t[..., 0]], axis=-1)
+        outward = np.sum(n * ((a + b) / 2 - c.mean(axis=1, keepdims=True)), axis=-1)
+        n *= np.where(outward < 0, -1.0, 1.0)[..., None]
+        mean_len = length.mean(axis=1)                                            # N
+        reach = np.clip(0.8 * mean_len / 8.0, 1.5, 4.0)
+        nd = int(math.ceil(2 * reach.max() / 0.25)) + 1
+        d = np.linspace(-1.0, 1.0, nd)[None, :] * reach[:, None]                # N x nd
+        k = max(6, int(mean_len.max() / 1.5))
+        f = np.linspace(0.15, 0.85, k)
+        base = a[:, :, None, :] + f[None, None, :, None] * (b - a)[:, :, None, :]  # N4k2
+        pts = base[:, :, :, None, :] + d[:, None, None, :, None] * n[:, :, None, None, :]
+        prof = patches.sample(pts)                     # N x 4 x k x nd, inside -> outside
         lo, hi = prof[..., :2].mean(axis=-1), prof[..., -2:].mean(axis=-1)
         mid = (lo + hi) / 2
         above = prof >= mid[..., None]
         j = np.argmax(above, axis=-1)
-        ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=-1)
-        if np.any(ok.sum(axis=1) < 4):
-            return None
+        ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=-1)             # N x 4 x k
+        alive &= np.all(ok.sum(axis=2) >= 4, axis=1)
         jm = np.maximum(j - 1, 0)
         i0 = np.take_along_axis(prof, jm[..., None], -1)[..., 0]
         i1 = np.take_along_axis(prof, j[..., None], -1)[..., 0]
         frac = (mid - i0) / np.where(i1 > i0, i1 - i0, 1.0)
-        offset = d[jm] + frac * (d[1] - d[0])
-        q = base + offset[..., None] * n[:, None, :]                          # 4 x k x 2
-        lines = []
-        for i in range(4):
-            qi = q[i][ok[i]]
-            m = qi.mean(axis=0)
-            _, _, vt = np.linalg.svd(qi - m, full_matrices=False)
-            lines.append((m, vt[0]))
-        new = np.empty_like(c)
-        for i in range(4):
-            (p1, d1), (p2, d2) = lines[i - 1], lines[i]      # corner i ends side i-1
-            A = np.column_stack([d1, -d2])
-            if abs(np.linalg.det(A)) < 1e-9:
-                return None
-            s = np.linalg.solve(A, p2 - p1)
-            new[i] = p1 + s[0] * d1
-        if np.max(np.hypot(*(new - c).T)) > 3.0:
-            return None                                  # ran away: not a clean square
-        c = new
-    return c
+        step = d[:, 1] - d[:, 0]
+        offset = d[:, 0][:, None, None] + (jm + frac) * step[:, None, None]      # N x 4 x k
+        q = base + offset[..., None] * n[:, :, None, :]                          # N4k2
+        # Total-least-squares line per side: the centroid of the usable samples and the
+        # principal axis of their 2 x 2 scatter, 0.5 atan2(2 sxy, sxx - syy).
+        w = ok.astype(float)
+        cnt = np.maximum(w.sum(axis=2), 1.0)
+        m = (w[..., None] * q).sum(axis=2) / cnt[..., None]                       # N x 4 x 2
+        dq = (q - m[:, :, None, :]) * np.sqrt(w)[..., None]
+        sxx = np.sum(dq[..., 0] ** 2, axis=2)
+        syy = np.sum(dq[..., 1] ** 2, axis=2)
+        sxy = np.sum(dq[..., 0] * dq[..., 1], axis=2)
+        phi = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+        u = np.stack([np.cos(phi), np.sin(phi)], axis=-1)                         # N x 4 x 2
+        # Corner i ends side i - 1 and starts side i: p1 + s d1 = p2 + r d2 (Cramer's rule).
+        p1, d1, p2, d2 = np.roll(m, 1, axis=1), np.roll(u, 1, axis=1), m, u
+        det = d1[..., 1] * d2[..., 0] - d1[..., 0] * d2[..., 1]
+        alive &= np.all(np.abs(det) >= 1e-9, axis=1)
+        e = p2 - p1
+        s = (e[..., 1] * d2[..., 0] - e[..., 0] * d2[..., 1]) / np.where(
+            np.abs(det) >= 1e-9, det, 1.0)
+        new = p1 + s[..., None] * d1
+        moved = np.max(np.hypot(*np.moveaxis(new - c, -1, 0)), axis=1)
+        alive &= moved <= 3.0                            # ran away: not a clean square
+        c = np.where(alive[:, None, None], new, c)
+    return [c[i] if alive[i] else None for i in range(n_quads)]
 
 
-def _refine_in_patch(gray, corners, margin=8):
-    """refine_lines on a float32 copy of the quad's box plus margin [px] only."""
-    h, w = gray.shape[:2]
-    u0 = max(int(np.floor(corners[:, 0].min())) - margin, 0)
-    v0 = max(int(np.floor(corners[:, 1].min())) - margin, 0)
-    u1 = min(int(np.ceil(corners[:, 0].max())) + margin + 1, w)
-    v1 = min(int(np.ceil(corners[:, 1].max())) + margin + 1, h)
-    origin = np.array([u0, v0], float)
-    refined = refine_lines(gray[v0:v1, u0:u1].astype(np.float32), corners - origin)
-    return None if refined is None else refined + origin
+def refine_lines(img, corners, iterations=2, min_contrast=20.0):
+    """One quad's corners (4 x 2 [px]) refined as refine_lines_many does; None on failure."""
+    return refine_lines_many(np.asarray(img), [corners], iterations, min_contrast)[0]
 
 
 class TagDetector:
@@ -178,41 +220,57 @@ class TagDetector:
         self._detector = cv2.aruco.ArucoDetector(opencv_dictionary(), p)
         self.rejected = []        # (id, reason) of the last detect() call
 
-    def detect(self, gray, box=None):
-        """Detections in a mono8 image (H x W uint8), or only inside its box (u0, v0, u1, v1)
-        [px, half-open] with corners still in full-image pixels (ROI tracking, reference 8.2);
-        the last call's rejects in .rejected."""
+    def candidates(self, gray, box=None):
+        """Decoded tags before the edge-line refinement and the shape checks: Detections in
+        full-image pixels (official corner order, half-pixel shift applied), from the whole
+        mono8 image or only inside box (u0, v0, u1, v1) [px, half-open] (ROI tracking,
+        reference 8.2). The tracker gathers these from all its windows first, so that a tag
+        seen by two windows is refined once."""
         origin = np.zeros(2)
         if box is not None:
             u0, v0, u1, v1 = (int(b) for b in box)
             u0, v0 = max(u0, 0), max(v0, 0)
             gray = gray[v0:v1, u0:u1]
             origin = np.array([u0, v0], float)
+            if gray.size == 0:
+                return []
         corners, ids, _ = self._detector.detectMarkers(gray)
-        self.rejected = []
         if ids is None:
             return []
-        shift = _CORNER_SHIFT.get(self.refinement, 0.0)
-        found = {}
-        for quad, tag_id in zip(corners, ids.ravel()):
-            c = np.roll(quad.reshape(4, 2).astype(float), -OPENCV_TO_OFFICIAL_ROLL, axis=0)
-            c += shift
-            if self.refinement == 'lines':
-                refined = _refine_in_patch(gray, c)
-                if refined is None:
-                    self.rejected.append((int(tag_id), 'edge refinement failed'))
-                    continue
-                c = refined
-            c += origin
-            reason = check_quad(c, self.limits)
-            if reason is not None:
-                self.rejected.append((int(tag_id), reason))
-                continue
-            found.setdefault(int(tag_id), []).append(c)
+        shift = _CORNER_SHIFT.get(self.refinement, 0.0) + origin
+        return [Detection(int(tag_id), np.roll(quad.reshape(4, 2).astype(float),
+                                                -OPENCV_TO_OFFICIAL_ROLL, axis=0) + shift)
+                for quad, tag_id in zip(corners, ids.ravel())]
+
+    def finish(self, gray, candidates):
+        """(Detections, rejected): the candidates refined ('lines', all in one batch) and
+        shape-checked in the full mono8 image; rejected lists (tag id, reason)."""
+        rejected, quads = [], [c.corners for c in candidates]
+        if self.refinement == 'lines':
+            quads = refine_lines_many(gray, quads)
         out = []
-        for tag_id, quads in found.items():
-            if len(quads) > 1 and self.remove_duplicates:
-                self.rejected.append((tag_id, 'seen %d times' % len(quads)))
+        for cand, quad in zip(candidates, quads):
+            if quad is None:
+                rejected.append((cand.tag_id, 'edge refinement failed'))
                 continue
-            out.extend(Detection(tag_id, q) for q in quads)
-        return out
+            reason = check_quad(quad, self.limits)
+            if reason is not None:
+                rejected.append((cand.tag_id, reason))
+                continue
+            out.append(Detection(cand.tag_id, quad))
+        return out, rejected
+
+    def detect(self, gray, box=None):
+        """Detections in a mono8 image (H x W uint8), or only inside its box (u0, v0, u1, v1)
+        [px, half-open] with corners still in full-image pixels (ROI tracking, reference 8.2);
+        the last call's rejects in .rejected."""
+        found, self.rejected = self.finish(gray, self.candidates(gray, box))
+        if not self.remove_duplicates:
+            return found
+        counts = {}
+        for det in found:
+            counts[det.tag_id] = counts.get(det.tag_id, 0) + 1
+        for tag_id, n in counts.items():
+            if n > 1:
+                self.rejected.append((tag_id, 'seen %d times' % n))
+        return [det for det in found if counts[det.tag_id] == 1]
