@@ -32,6 +32,8 @@ _CV_METHOD = {'none': 'CORNER_REFINE_NONE', 'subpix': 'CORNER_REFINE_SUBPIX',
               'lines': 'CORNER_REFINE_NONE'}
 _CORNER_SHIFT = {'apriltag': -0.5}      # [px] to pixel centres at integers
 OPENCV_TO_OFFICIAL_ROLL = 2             # official corner i = OpenCV corner (i + 2) mod 4
+_NEXT, _PREV = [1, 2, 3, 0], [3, 0, 1, 2]  # corner / side index i + 1, i - 1 (np.roll is
+                                           # several times slower on these tiny arrays)
 
 
 @dataclass(frozen=True)
@@ -54,7 +56,7 @@ def signed_area(corners):
     (image y down), i.e. the printed face seen from the front."""
     c = np.asarray(corners, dtype=float)
     x, y = c[:, 0], c[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return 0.5 * float(np.dot(x, y[_NEXT]) - np.dot(x[_NEXT], y))
 
 
 def check_quad(corners, limits=QuadLimits()):
@@ -62,8 +64,8 @@ def check_quad(corners, limits=QuadLimits()):
     c = np.asarray(corners, dtype=float)
     if c.shape != (4, 2) or not np.all(np.isfinite(c)):
         return 'not four finite corners'
-    edges = np.roll(c, -1, axis=0) - c
-    cross = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
+    edges = c[_NEXT] - c
+    cross = edges[:, 0] * edges[_NEXT, 1] - edges[:, 1] * edges[_NEXT, 0]
     if not (np.all(cross > 0) or np.all(cross < 0)):
         return 'not convex'
     area = signed_area(c)
@@ -120,6 +122,16 @@ class _Patches:
 
 
 PATCH_MARGIN = 8     # [px] around a quad's box: the profiles' reach plus the corners' moves
+_SPACES = {}
+
+
+def _space(lo, hi, n):
+    """np.linspace(lo, hi, n), cached (linspace costs more than the refinement's arithmetic)."""
+    key = (lo, hi, n)
+    out = _SPACES.get(key)
+    if out is None:
+        out = _SPACES[key] = np.linspace(lo, hi, n)
+    return out
 
 
 def refine_lines_many(gray, quads, iterations=2, min_contrast=20.0):
@@ -141,30 +153,32 @@ def refine_lines_many(gray, quads, iterations=2, min_contrast=20.0):
         return []
     patches = _Patches(gray, c, PATCH_MARGIN)
     for _ in range(iterations):
-        a, b = c, np.roll(c, -1, axis=1)                 # side i runs from corner i to i + 1
+        a, b = c, c[:, _NEXT]                            # side i runs from corner i to i + 1
         length = np.hypot(*np.moveaxis(b - a, -1, 0))                           # N x 4
         t = (b - a) / np.where(length > 0, length, 1.0)[..., None]
         n = np.stack([t[..., 1], -t[..., 0]], axis=-1)
-        outward = np.sum(n * ((a + b) / 2 - c.mean(axis=1, keepdims=True)), axis=-1)
+        outward = np.sum(n * ((a + b) / 2 - c.sum(axis=1, keepdims=True) / 4), axis=-1)
         n *= np.where(outward < 0, -1.0, 1.0)[..., None]
-        mean_len = length.mean(axis=1)                                            # N
+        mean_len = length.sum(axis=1) / 4                                         # N
         reach = np.clip(0.8 * mean_len / 8.0, 1.5, 4.0)
         nd = int(math.ceil(2 * reach.max() / 0.25)) + 1
-        d = np.linspace(-1.0, 1.0, nd)[None, :] * reach[:, None]                # N x nd
+        d = _space(-1.0, 1.0, nd)[None, :] * reach[:, None]                     # N x nd
         k = max(6, int(mean_len.max() / 1.5))
-        f = np.linspace(0.15, 0.85, k)
+        f = _space(0.15, 0.85, k)
         base = a[:, :, None, :] + f[None, None, :, None] * (b - a)[:, :, None, :]  # N4k2
         pts = base[:, :, :, None, :] + d[:, None, None, :, None] * n[:, :, None, None, :]
         prof = patches.sample(pts)                     # N x 4 x k x nd, inside -> outside
-        lo, hi = prof[..., :2].mean(axis=-1), prof[..., -2:].mean(axis=-1)
+        lo, hi = (prof[..., 0] + prof[..., 1]) / 2, (prof[..., -1] + prof[..., -2]) / 2
         mid = (lo + hi) / 2
         above = prof >= mid[..., None]
         j = np.argmax(above, axis=-1)
         ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=-1)             # N x 4 x k
         alive &= np.all(ok.sum(axis=2) >= 4, axis=1)
         jm = np.maximum(j - 1, 0)
-        i0 = np.take_along_axis(prof, jm[..., None], -1)[..., 0]
-        i1 = np.take_along_axis(prof, j[..., None], -1)[..., 0]
+        flat = prof.reshape(-1, prof.shape[-1])
+        rows = np.arange(len(flat))
+        i0 = flat[rows, jm.ravel()].reshape(jm.shape)
+        i1 = flat[rows, j.ravel()].reshape(j.shape)
         frac = (mid - i0) / np.where(i1 > i0, i1 - i0, 1.0)
         step = d[:, 1] - d[:, 0]
         offset = d[:, 0][:, None, None] + (jm + frac) * step[:, None, None]      # N x 4 x k
@@ -181,7 +195,7 @@ def refine_lines_many(gray, quads, iterations=2, min_contrast=20.0):
         phi = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
         u = np.stack([np.cos(phi), np.sin(phi)], axis=-1)                         # N x 4 x 2
         # Corner i ends side i - 1 and starts side i: p1 + s d1 = p2 + r d2 (Cramer's rule).
-        p1, d1, p2, d2 = np.roll(m, 1, axis=1), np.roll(u, 1, axis=1), m, u
+        p1, d1, p2, d2 = m[:, _PREV], u[:, _PREV], m, u
         det = d1[..., 1] * d2[..., 0] - d1[..., 0] * d2[..., 1]
         alive &= np.all(np.abs(det) >= 1e-9, axis=1)
         e = p2 - p1
@@ -217,15 +231,42 @@ class TagDetector:
         self.refinement = refinement
         self.limits = limits
         self.remove_duplicates = remove_duplicates
+        self._params = p
         self._detector = cv2.aruco.ArucoDetector(opencv_dictionary(), p)
+        self._by_rate = {}        # minMarkerPerimeterRate -> ArucoDetector, for crops
         self.rejected = []        # (id, reason) of the last detect() call
 
-    def candidates(self, gray, box=None):
+    def _detector_for(self, min_side, crop_size):
+        """An ArucoDetector whose smallest accepted perimeter is 4 min_side [px] in a crop of
+        crop_size [px] (its longer side). ArucoDetector states the limit relative to the
+        image (minMarkerPerimeterRate, default 0.03): in an 80 px crop that is 2.4 px, and
+        the noise's tiny contours become candidates; with the tags' known size they are
+        dropped early, which halves the cost of a crop (measured: 0.46 -> 0.23 ms at 1080p).
+        Rates are rounded down to 0.05 so that few detectors are made."""
+        rate = math.floor(4.0 * min_side / max(crop_size, 1) / 0.05) * 0.05   # never above
+        if rate <= self._params.minMarkerPerimeterRate:
+            return self._detector
+        det = self._by_rate.get(rate)
+        if det is None:
+            cv2 = _cv2()
+            p = cv2.aruco.DetectorParameters()
+            for name in dir(self._params):
+                if not name.startswith('_'):
+                    try:
+                        setattr(p, name, getattr(self._params, name))
+                    except (AttributeError, TypeError):
+                        pass      # methods and read-only fields
+            p.minMarkerPerimeterRate = rate
+            det = self._by_rate[rate] = cv2.aruco.ArucoDetector(opencv_dictionary(), p)
+        return det
+
+    def candidates(self, gray, box=None, min_side=None):
         """Decoded tags before the edge-line refinement and the shape checks: Detections in
         full-image pixels (official corner order, half-pixel shift applied), from the whole
         mono8 image or only inside box (u0, v0, u1, v1) [px, half-open] (ROI tracking,
         reference 8.2). The tracker gathers these from all its windows first, so that a tag
-        seen by two windows is refined once."""
+        seen by two windows is refined once. min_side [px]: tags whose black square's sides
+        are shorter than this in the image need not be found (saves time in small crops)."""
         origin = np.zeros(2)
         if box is not None:
             u0, v0, u1, v1 = (int(b) for b in box)
@@ -234,7 +275,9 @@ class TagDetector:
             origin = np.array([u0, v0], float)
             if gray.size == 0:
                 return []
-        corners, ids, _ = self._detector.detectMarkers(gray)
+        det = self._detector if min_side is None else self._detector_for(min_side,
+                                                                          max(gray.shape))
+        corners, ids, _ = det.detectMarkers(gray)
         if ids is None:
             return []
         shift = _CORNER_SHIFT.get(self.refinement, 0.0) + origin
