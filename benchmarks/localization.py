@@ -1,15 +1,35 @@
-"""Overhead localization speed (ROS-free core): detection + planar poses per frame, 4 tags, one
-OpenCV thread, at 1280 x 720 (f = 933 px) and 1920 x 1080 (f = 1400 px), camera 2 m up, 4 cm
-tags 5 cm up, blur 0.5 px, noise 2.5. Prints CPU time (time.process_time, this process) and
-wall time per frame, medians over the frames; rendering is not timed. A loaded machine inflates
-both: compare the rows of one run.
+"""Overhead localization speed (ROS-free core), one OpenCV thread, on the issue's render
+(camera 2 m up, 4 cm tags 5 cm up, blur 0.5 px, noise 2.5 grey levels) at 1280 x 720
+(f = 933 px) and 1920 x 1080 (f = 1400 px).
 
-  python benchmarks/localization.py [frames]
+Tracked rows (the issue's speed goal: per frame on one core, search windows and the periodic
+full-frame scans counted in, median <= 8 ms with 4 tags and <= 15 ms with 16, p99 <= 60 ms):
+a sequence of frames in which every robot drives at the e-puck2's top speed (0.13 m/s) on a
+5 cm circle around its own grid cell, i.e. turning at 2.6 rad/s; the Tracker (tracker.py,
+default parameters: a 4-band full-frame scan cycle every 30 frames) processes every frame.
+Extra rows: one roster robot is never in view (scan cycles back to back), and scan_bands = 1
+(each full-frame scan in one frame). "found" is the share of (frame, robot) pairs measured
+in the frame, after the first scan cycle.
+
+Full-frame rows (--full-frames): TagDetector.detect + Localizer on whole frames, 4 tags, per
+corner refinement (OpenCV defaults).
+
+Times: CPU (time.process_time of this process) and wall (time.perf_counter) per frame;
+rendering is not timed. A loaded machine inflates both (the load average is printed): compare
+the rows of one run.
+
+  python benchmarks/localization.py [--frames N] [--full-frames]
 """
+import argparse
 import math
 import os
 import sys
 import time
+
+# One core: OpenBLAS's worker threads (numpy's small matrix products in the renderer and the
+# camera model) would otherwise spin on the second core and count in this process's CPU time.
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import cv2
 import numpy as np
@@ -20,12 +40,64 @@ from overhead_localization.camera import Intrinsics, PinholeCamera  # noqa: E402
 from overhead_localization.detect import TagDetector  # noqa: E402
 from overhead_localization.pose import Localizer, RobotTag  # noqa: E402
 from overhead_localization.render import RobotView, render  # noqa: E402
+from overhead_localization.tracker import Tracker, TrackerParams  # noqa: E402
 
 IDS = [0, 7, 100, 586]
+SIZES = ((1280, 720, 933.0), (1920, 1080, 1400.0))
+SPEED, RADIUS = 0.13, 0.05          # [m/s], [m]: top speed on a 5 cm circle (2.6 rad/s)
 
 
-def bench(width, height, f, refinement, frames):
-    cam = PinholeCamera.overhead(Intrinsics.centred(width, height, f), 2.0)
+def camera(width, height, f):
+    return PinholeCamera.overhead(Intrinsics.centred(width, height, f), 2.0)
+
+
+def grid(cam, n):
+    """n cell centres [m] on a grid over the image, 80 px in from its edges."""
+    cols = int(math.ceil(math.sqrt(n * cam.width / cam.height)))
+    rows = int(math.ceil(n / cols))
+    u = np.linspace(80, cam.width - 81, cols)
+    v = np.linspace(80, cam.height - 81, rows)
+    uv = np.array([(a, b) for b in v for a in u])[:n]
+    return cam.backproject(uv, 0.05)[:, :2]
+
+
+def robots_at(centres, t, ids):
+    w = SPEED / RADIUS
+    out = []
+    for k, ((cx, cy), tag) in enumerate(zip(centres, ids)):
+        a = w * t + k
+        out.append(RobotView(tag, cx + RADIUS * math.cos(a), cy + RADIUS * math.sin(a),
+                             a + math.pi / 2, 0.05))
+    return out
+
+
+def bench_tracked(size, n_tags, frames, absent=0, **params):
+    cam = camera(*size)
+    ids = list(range(n_tags))
+    centres = grid(cam, n_tags)
+    roster = [RobotTag('r%d' % i, i) for i in ids + list(range(500, 500 + absent))]
+    tr = Tracker(cam, roster, 0.04, 0.05, params=TrackerParams(**params))
+    warm = Tracker(cam, roster, 0.04, 0.05, params=TrackerParams(**params))
+    warm.process(0.0, render(cam, robots_at(centres, 0.0, ids), blur_sigma=0.5,
+                             noise_sigma=2.5, seed=0))   # first calls: imports, caches
+    cpu, wall, found, scans = [], [], 0, 0
+    for k in range(frames):
+        t = k / 30.0
+        img = render(cam, robots_at(centres, t, ids), blur_sigma=0.5, noise_sigma=2.5, seed=k)
+        res = tr.process(t, img)
+        cpu.append(res.timings['cpu'])
+        wall.append(res.timings['total'])
+        scans += res.full_scan
+        if k >= tr.params.scan_bands:
+            found += len(res.detected)
+    cpu, wall = 1e3 * np.array(cpu), 1e3 * np.array(wall)
+    return (np.median(cpu), np.percentile(cpu, 99), cpu.max(), np.median(wall),
+            np.percentile(wall, 99), found / ((frames - tr.params.scan_bands) * n_tags),
+            scans / frames)
+
+
+def bench_full_frames(width, height, f, refinement, frames):
+    cam = camera(width, height, f)
     rng = np.random.default_rng(0)
     half = cam.backproject([[60, 60]], 0.05)[0, :2]
     det = TagDetector(refinement)
@@ -50,15 +122,36 @@ def bench(width, height, f, refinement, frames):
 
 
 def main():
-    frames = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('--frames', type=int, default=300, help='tracked frames per row')
+    ap.add_argument('--full-frames', action='store_true', help='also the full-frame rows')
+    args = ap.parse_args()
     cv2.setNumThreads(1)
-    print('opencv %s, %d frames, 4 tags, 1 thread' % (cv2.__version__, frames))
-    print('%-10s %-8s %10s %10s %8s' % ('image', 'refine', 'cpu ms', 'wall ms', 'found'))
-    for (w, h, f) in ((1280, 720, 933.0), (1920, 1080, 1400.0)):
-        for refinement in ('none', 'subpix', 'contour', 'lines'):
-            cpu, wall, found = bench(w, h, f, refinement, frames)
-            print('%-10s %-8s %10.1f %10.1f %8.2f' % ('%dx%d' % (w, h), refinement, cpu, wall,
-                                                      found))
+    print('opencv %s, 1 thread, load average %s' % (cv2.__version__,
+                                                     ' '.join('%.1f' % x for x in os.getloadavg())))
+    print('tracked, %d frames a row (ms per frame)' % args.frames)
+    print('%-10s %5s %-22s %8s %8s %8s %8s %8s %6s %6s' % (
+        'image', 'tags', 'variant', 'cpu med', 'cpu p99', 'cpu max', 'wall med', 'wall p99',
+        'found', 'scans'))
+    rows = [(size, n, {}, 'default') for size in SIZES for n in (4, 16)]
+    rows += [(SIZES[1], 4, dict(absent=1), '1 roster robot absent'),
+             (SIZES[1], 16, dict(absent=1), '1 roster robot absent'),
+             (SIZES[1], 4, dict(scan_bands=1), 'scan_bands=1'),
+             (SIZES[1], 16, dict(scan_bands=1), 'scan_bands=1')]
+    for size, n, kw, name in rows:
+        r = bench_tracked(size, n, args.frames, **kw)
+        print('%-10s %5d %-22s %8.1f %8.1f %8.1f %8.1f %8.1f %6.3f %6.3f' % (
+            ('%dx%d' % size[:2], n, name) + r))
+        sys.stdout.flush()
+    print('load average after: %s' % ' '.join('%.1f' % x for x in os.getloadavg()))
+    if args.full_frames:
+        print('\nfull frames, 4 tags, %d frames (median ms)' % 20)
+        print('%-10s %-8s %10s %10s %8s' % ('image', 'refine', 'cpu ms', 'wall ms', 'found'))
+        for (w, h, f) in SIZES:
+            for refinement in ('none', 'subpix', 'contour', 'lines'):
+                cpu, wall, found = bench_full_frames(w, h, f, refinement, 20)
+                print('%-10s %-8s %10.1f %10.1f %8.2f' % ('%dx%d' % (w, h), refinement, cpu,
+                                                          wall, found))
 
 
 if __name__ == '__main__':

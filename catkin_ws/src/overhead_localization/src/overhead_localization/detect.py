@@ -34,6 +34,7 @@ _CORNER_SHIFT = {'apriltag': -0.5}      # [px] to pixel centres at integers
 OPENCV_TO_OFFICIAL_ROLL = 2             # official corner i = OpenCV corner (i + 2) mod 4
 _NEXT, _PREV = [1, 2, 3, 0], [3, 0, 1, 2]  # corner / side index i + 1, i - 1 (np.roll is
                                            # several times slower on these tiny arrays)
+_OFFICIAL = [(i + OPENCV_TO_OFFICIAL_ROLL) % 4 for i in range(4)]   # OpenCV corner of each
 
 
 @dataclass(frozen=True)
@@ -271,7 +272,8 @@ class TagDetector:
         if box is not None:
             u0, v0, u1, v1 = (int(b) for b in box)
             u0, v0 = max(u0, 0), max(v0, 0)
-            gray = gray[v0:v1, u0:u1]
+            # a contiguous copy: detectMarkers on a strided view costs more than the copy
+            gray = np.ascontiguousarray(gray[v0:v1, u0:u1])
             origin = np.array([u0, v0], float)
             if gray.size == 0:
                 return []
@@ -281,8 +283,7 @@ class TagDetector:
         if ids is None:
             return []
         shift = _CORNER_SHIFT.get(self.refinement, 0.0) + origin
-        return [Detection(int(tag_id), np.roll(quad.reshape(4, 2).astype(float),
-                                                -OPENCV_TO_OFFICIAL_ROLL, axis=0) + shift)
+        return [Detection(int(tag_id), quad.reshape(4, 2)[_OFFICIAL].astype(float) + shift)
                 for quad, tag_id in zip(corners, ids.ravel())]
 
     def finish(self, gray, candidates):

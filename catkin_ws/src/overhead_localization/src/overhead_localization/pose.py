@@ -33,6 +33,19 @@ def tag_corners(x, y, theta, size, h):
     return np.column_stack([xy, np.full(4, float(h))])
 
 
+def tag_corners_many(x, y, theta, size, h):
+    """tag_corners for N poses at once (x, y, theta: length-N arrays): N x 4 x 3."""
+    half = size / 2.0
+    local = np.array([[half, half], [half, -half], [-half, -half], [-half, half]])
+    x, y, theta = (np.asarray(a, dtype=float).reshape(-1) for a in (x, y, theta))
+    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
+    out = np.empty((len(x), 4, 3))
+    out[..., 0] = local[:, 0] * c - local[:, 1] * s + x[:, None]
+    out[..., 1] = local[:, 0] * s + local[:, 1] * c + y[:, None]
+    out[..., 2] = h
+    return out
+
+
 def heading_from_plane_corners(pts, edges='forward'):
     """Heading [rad] of a tag from its plane corners (4 x 2, TL TR BR BL): the circular mean
     of the two forward edges (``edges='forward'``), or of all four edges with the left-to-right
@@ -86,6 +99,41 @@ def planar_pose(camera, corners_px, h, heading_offset=0.0, edges='forward'):
     return PlanarPose(float(centre[0]), float(centre[1]), theta, pts)
 
 
+def planar_poses(camera, corners_px, h, heading_offsets, edges='forward'):
+    """planar_pose for N tags at once (corners N x 4 x 2 px, heading_offsets length N [rad]):
+    one homography product and one set of numpy operations for the whole frame (per-tag
+    calls cost more in call overhead than in arithmetic)."""
+    c = np.asarray(corners_px, dtype=float).reshape(-1, 4, 2)
+    n = len(c)
+    if n == 0:
+        return []
+    pts = camera.image_to_plane(c.reshape(-1, 2), h).reshape(n, 4, 2)
+    centre = pts.sum(axis=1) / 4.0
+    vecs = [pts[:, TL] - pts[:, BL], pts[:, TR] - pts[:, BR]]
+    if edges == 'all':
+        for right in (pts[:, TR] - pts[:, TL], pts[:, BR] - pts[:, BL]):
+            vecs.append(np.stack([-right[:, 1], right[:, 0]], axis=1))
+    elif edges != 'forward':
+        raise ValueError("edges must be 'forward' or 'all', not %r" % (edges,))
+    m = sum(v / np.hypot(v[:, 0], v[:, 1])[:, None] for v in vecs)
+    theta = np.arctan2(m[:, 1], m[:, 0]) + np.asarray(heading_offsets, dtype=float)
+    return [PlanarPose(float(centre[i, 0]), float(centre[i, 1]), wrap_angle(float(theta[i])),
+                       pts[i]) for i in range(n)]
+
+
+def plane_quads_ok(pts, size, tolerance=0.10):
+    """Boolean N-array: check_plane_quad would pass each of the N x 4 x 2 plane quads."""
+    p = np.asarray(pts, dtype=float).reshape(-1, 4, 2)
+    e = p[:, [1, 2, 3, 0]] - p
+    sides = np.hypot(e[..., 0], e[..., 1])
+    d1, d2 = p[:, BR] - p[:, TL], p[:, BL] - p[:, TR]
+    diag = np.stack([np.hypot(d1[:, 0], d1[:, 1]), np.hypot(d2[:, 0], d2[:, 1])], axis=1)
+    with np.errstate(invalid='ignore'):
+        return np.all(np.isfinite(p), axis=(1, 2)) \
+            & np.all(np.abs(sides / size - 1.0) <= tolerance, axis=1) \
+            & np.all(np.abs(diag / (size * math.sqrt(2.0)) - 1.0) <= tolerance, axis=1)
+
+
 @dataclass(frozen=True)
 class RobotTag:
     """A roster entry as localization sees it: the robot's name, its tag id and heading
@@ -114,16 +162,18 @@ class Localizer:
 
     def locate(self, detections):
         """({robot name: PlanarPose}, [(tag id, reason) for each rejected known tag])."""
+        known = [(det, self.by_id[det.tag_id]) for det in detections if det.tag_id in self.by_id]
+        if not known:
+            return {}, []
+        found = planar_poses(self.camera, np.array([d.corners for d, _ in known]),
+                             self.tag_height, [r.heading_offset for _, r in known], self.edges)
+        ok = plane_quads_ok(np.array([p.plane_corners for p in found]), self.tag_size,
+                            self.tolerance)
         poses, rejected = {}, []
-        for det in detections:
-            robot = self.by_id.get(det.tag_id)
-            if robot is None:
-                continue
-            pose = planar_pose(self.camera, det.corners, self.tag_height, robot.heading_offset,
-                               self.edges)
-            reason = check_plane_quad(pose.plane_corners, self.tag_size, self.tolerance)
-            if reason is not None:
-                rejected.append((det.tag_id, reason))
+        for (det, robot), pose, good in zip(known, found, ok):
+            if not good:
+                rejected.append((det.tag_id, check_plane_quad(pose.plane_corners,
+                                                              self.tag_size, self.tolerance)))
                 continue
             poses[robot.name] = pose
         return poses, rejected

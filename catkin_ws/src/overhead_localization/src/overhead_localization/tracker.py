@@ -11,8 +11,8 @@ Per frame (``Tracker.process(stamp, gray)``):
 
 1. Windows: for each tracked robot (filter initialised, not stale, its id not under suspicion)
    the predicted tag outline (black square plus the white border) is projected, and its
-   bounding box grown by ``window_margin`` plus the distance the robot can drive at top
-   speed since it was last seen; overlapping windows are merged into one box.
+   bounding box grown by ``window_margin`` plus twice the distance the robot can drive at top
+   speed since it was last measured; overlapping windows are merged into one box.
 2. Full-frame scan: a scan cycle covers the frame in ``scan_bands`` horizontal bands, one band
    per frame, so that its cost is spread over the frames instead of landing on one (the
    periodic full scan is amortised). Neighbouring bands overlap by a whole tag's image, so
@@ -41,16 +41,29 @@ import numpy as np
 
 from .detect import TagDetector
 from .filter import FilterParams, PoseFilter
-from .pose import Localizer, tag_corners
+from .pose import Localizer, tag_corners, tag_corners_many
 from .roster import robot_tags, tag_geometry
 from .tags import BLACK_CELLS, TAG36H11_CELLS
 
-# ArucoDetector thresholds for tracking (measured with the issue's render, 4 tags at 40 field
-# positions x 3, blur 0.5 px, noise 2.5): OpenCV's default adaptive-threshold windows 3, 13, 23
-# px find 120/120 at 720p and 1080p; 3 and 13 alone find 120/120 too at about 2/3 of the cost;
-# a single window (13, 9, 17 or 5) misses 4-17 of 120 19-px tags at 720p.
-DETECTOR_PARAMS = dict(adaptiveThreshWinSizeMin=3, adaptiveThreshWinSizeMax=13,
-                       adaptiveThreshWinSizeStep=10)
+# ArucoDetector thresholds for tracking (adaptive-threshold window sizes [px]), chosen by the
+# tags' cell size in the image; measured on the issue's render (blur 0.5 px, noise 2.5):
+# - 720p (19 px tags, 2.4 px cells): OpenCV's default windows 3, 13, 23 find 120/120 tags at 40
+#   field positions x 3; 3 and 13 alone find 120/120 too at about 2/3 of the cost; one window
+#   (13, 9, 17 or 5) misses 4-17 of 120. In 80 px crops every setting tried misses ~2 %.
+# - 1080p (29 px tags, 3.6 px cells): one window of 9, 11 or 13 px finds 800/800 tags in crops
+#   and 120/120 in full frames, at 0.6x the cost of 3 and 13.
+SMALL_CELL_PARAMS = dict(adaptiveThreshWinSizeMin=3, adaptiveThreshWinSizeMax=13,
+                         adaptiveThreshWinSizeStep=10)
+LARGE_CELL_PARAMS = dict(adaptiveThreshWinSizeMin=11, adaptiveThreshWinSizeMax=11,
+                         adaptiveThreshWinSizeStep=10)
+LARGE_CELL_PX = 3.0  # [px] smallest cell (black square / 8) for which LARGE_CELL_PARAMS hold
+
+
+def detector_params(cell_px):
+    """ArucoDetector thresholds for tags whose smallest cell is cell_px [px] in the image."""
+    return dict(LARGE_CELL_PARAMS if cell_px >= LARGE_CELL_PX else SMALL_CELL_PARAMS)
+
+
 CONTEXT_PX = 8       # [px] beyond a tag's white border that ArucoDetector needs (its threshold
                      # window of up to 13 px, and minDistanceToBorder = 3 px from a crop's edge)
 
@@ -63,12 +76,12 @@ class TrackerParams:
                                from the previous cycle's start) while every robot is tracked
     scan_bands       [count]   bands a full-frame scan is split into, one band per frame
     window_margin    [m]       a search window's margin around the predicted tag outline;
-                               it grows by the filter's max_speed times the time since the
-                               robot was last seen
+                               it grows by twice the filter's max_speed times the time since
+                               the robot's last measurement (the filter's gate, filter.py)
     """
     full_scan_every: int = 30
     scan_bands: int = 4
-    window_margin: float = 0.02
+    window_margin: float = 0.01
 
     def __post_init__(self):
         for name in ('full_scan_every', 'scan_bands'):
@@ -158,7 +171,8 @@ def _times(n):
 class Tracker:
     """The roster's robots tracked from frame to frame (module docstring). ``robots`` is a
     list of pose.RobotTag (see roster.robot_tags), tag_size and tag_height [m]; ``detector``
-    a detect.TagDetector (default: 'lines' refinement with DETECTOR_PARAMS)."""
+    a detect.TagDetector (default: 'lines' refinement, thresholds by detector_params for the
+    smallest cell the tags show in this camera)."""
 
     def __init__(self, camera, robots, tag_size, tag_height, params=TrackerParams(),
                  filter_params=FilterParams(), detector=None):
@@ -172,10 +186,11 @@ class Tracker:
         self.tag_size = float(tag_size)
         self.tag_height = float(tag_height)
         self.outline = self.tag_size * TAG36H11_CELLS / BLACK_CELLS  # white border included
-        self.detector = detector if detector is not None else TagDetector('lines',
-                                                                          **DETECTOR_PARAMS)
         self._bands = self._band_boxes()
         self.min_side = self._smallest_side_px()
+        self.cell_px = None if self.min_side is None else 2.0 * self.min_side / BLACK_CELLS
+        self.detector = detector if detector is not None else TagDetector(
+            'lines', **detector_params(self.cell_px or 0.0))
         self.reset()
 
     def _smallest_side_px(self):
@@ -233,23 +248,34 @@ class Tracker:
         return [(0, max(0, k * step - overlap // 2), W, min(H, (k + 1) * step + overlap // 2))
                 for k in range(n)]
 
-    def _window(self, est):
-        """The search window (u0, v0, u1, v1) for a robot's predicted pose, or None when it
-        falls outside the image."""
-        uv = self._outline_px(est.x, est.y, est.theta)
-        if not np.all(np.isfinite(uv)):
-            return None
-        lo, hi = uv.min(axis=0), uv.max(axis=0)
-        px_per_m = float(np.max(hi - lo)) / (self.outline * math.sqrt(2.0))  # box <= diagonal
-        grow = self.params.window_margin + self.filter_params.max_speed * max(est.age, 0.0)
-        margin = px_per_m * grow + CONTEXT_PX
-        u0 = max(int(math.floor(lo[0] - margin)), 0)
-        v0 = max(int(math.floor(lo[1] - margin)), 0)
-        u1 = min(int(math.ceil(hi[0] + margin)) + 1, self.camera.width)
-        v1 = min(int(math.ceil(hi[1] + margin)) + 1, self.camera.height)
-        if u1 - u0 < 2 * CONTEXT_PX or v1 - v0 < 2 * CONTEXT_PX:
-            return None
-        return (u0, v0, u1, v1)
+    def _windows(self, estimates):
+        """The search windows (u0, v0, u1, v1) of robots' predicted poses (FilteredPose
+        list), all projected at once; those that fall outside the image are left out."""
+        if not estimates:
+            return []
+        corners = tag_corners_many([e.x for e in estimates], [e.y for e in estimates],
+                                   [e.theta for e in estimates], self.outline, self.tag_height)
+        uv = self.camera.project(corners.reshape(-1, 3)).reshape(-1, 4, 2)
+        lo, hi = uv.min(axis=1), uv.max(axis=1)                                  # N x 2
+        px_per_m = np.max(hi - lo, axis=1) / (self.outline * math.sqrt(2.0))   # box <= diagonal
+        # The prediction can be off by twice the top speed times the time since the last
+        # measurement (a reversal), as in the filter's gate.
+        age = np.maximum([e.age for e in estimates], 0.0)
+        grow = self.params.window_margin + 2.0 * self.filter_params.max_speed * age
+        margin = (px_per_m * grow + CONTEXT_PX)[:, None]
+        with np.errstate(invalid='ignore'):
+            b0 = np.floor(lo - margin)
+            b1 = np.ceil(hi + margin) + 1
+        boxes = []
+        W, H = self.camera.width, self.camera.height
+        for i in range(len(estimates)):
+            if not (np.all(np.isfinite(b0[i])) and np.all(np.isfinite(b1[i]))):
+                continue
+            u0, v0 = max(int(b0[i, 0]), 0), max(int(b0[i, 1]), 0)
+            u1, v1 = min(int(b1[i, 0]), W), min(int(b1[i, 1]), H)
+            if u1 - u0 >= 2 * CONTEXT_PX and v1 - v0 >= 2 * CONTEXT_PX:
+                boxes.append((u0, v0, u1, v1))
+        return boxes
 
     def _check_image(self, gray):
         g = np.asarray(gray)
@@ -293,11 +319,8 @@ class Tracker:
         if self._band is not None:
             band = self._band
             res.full_scan, res.scan_box = True, self._bands[band]
-        windows = []
-        for name, est in estimates.items():
-            box = self._window(est)
-            if box is not None and not (band is not None and _inside(box, res.scan_box)):
-                windows.append(box)
+        windows = [box for box in self._windows(list(estimates.values()))
+                   if not (band is not None and _inside(box, res.scan_box))]
         res.windows = merge_boxes(windows)
 
         # 3. candidates of every region, each quad once, roster ids only
