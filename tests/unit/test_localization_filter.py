@@ -161,15 +161,18 @@ def test_top_speed_motion_is_tracked_without_outliers_or_lag():
 
 def test_no_heading_jump_on_a_still_robot_and_theta_wraps():
     """A still robot at theta = pi (the wrap point): 1,000 noisy measurements either side of
-    +-pi; every consecutive filtered heading differs by <= 0.5 deg, and theta stays wrapped."""
+    +-pi are all accepted (none mistaken for a 360-degree jump), every consecutive filtered
+    heading differs by <= 0.5 deg, and theta stays wrapped."""
     rng = np.random.default_rng(5)
     f = PoseFilter()
-    thetas = []
+    thetas, statuses = [], set()
     for k in range(1000):
         t = k * DT
-        f.update(t, 0.2 + 5e-5 * rng.standard_normal(), 0.1 + 5e-5 * rng.standard_normal(),
-                 wrap_angle(math.pi + 4e-4 * rng.standard_normal()))
+        statuses.add(f.update(t, 0.2 + 5e-5 * rng.standard_normal(),
+                              0.1 + 5e-5 * rng.standard_normal(),
+                              wrap_angle(math.pi + 4e-4 * rng.standard_normal()))[0])
         thetas.append(f.estimate(t).theta)
+    assert statuses == {'init', 'accepted'}
     thetas = np.array(thetas)
     steps = np.degrees(np.abs([wrap_angle(d) for d in np.diff(thetas)]))
     assert np.all(thetas >= -math.pi) and np.all(thetas < math.pi)

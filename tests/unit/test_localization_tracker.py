@@ -142,7 +142,7 @@ def test_no_heading_jump_on_still_robots_over_1000_frames():
     """Issue 12: still robots over 1,000 frames (1080p, the issue's render, fresh noise each
     frame), one at the centre, one near an image corner, one at theta = 180 deg (the wrap):
     every one is tracked in every frame after the first scan cycle, and its filtered heading
-    changes by at most 0.5 deg from one frame to the next."""
+    changes by at most 0.5 deg from one frame to the next; no measurement is rejected."""
     corner = CAM1080.backproject([[60.0, 60.0]], TAG_HEIGHT)[0]
     robots = [view(0, 0.0, 0.0, math.radians(33.0)), view(7, corner[0], corner[1], -2.0),
               view(100, 0.35, -0.25, math.pi)]
@@ -150,7 +150,7 @@ def test_no_heading_jump_on_still_robots_over_1000_frames():
     last, steps = {}, {r.tag_id: [] for r in robots}
     for k, img in enumerate(still_frames(CAM1080, robots, 1000, seed=21)):
         res = tr.process(k * DT, img)
-        assert res.warnings == []
+        assert res.warnings == [] and res.rejected == [], k    # no outlier, no bad quad
         if k < tr.params.scan_bands:
             continue
         for r in robots:
