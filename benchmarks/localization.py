@@ -14,7 +14,7 @@ in the frame, after the first scan cycle.
 Full-frame rows (--full-frames): TagDetector.detect + Localizer on whole frames, 4 tags, per
 corner refinement (OpenCV defaults).
 
-Times: CPU (time.process_time of this process) and wall (time.perf_counter) per frame;
+Times: CPU (time.thread_time of the tracking thread) and wall (time.perf_counter) per frame;
 rendering is not timed. A loaded machine inflates both (the load average is printed): compare
 the rows of one run.
 
@@ -113,9 +113,9 @@ def bench_full_frames(width, height, f, refinement, frames):
     loc.locate(det.detect(imgs[0]))                      # warm up
     cpu, wall, found = [], [], 0
     for img in imgs:
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0 = time.perf_counter(), time.thread_time()
         poses, _ = loc.locate(det.detect(img))
-        cpu.append(time.process_time() - c0)
+        cpu.append(time.thread_time() - c0)
         wall.append(time.perf_counter() - t0)
         found += len(poses)
     return 1e3 * np.median(cpu), 1e3 * np.median(wall), found / frames

@@ -13,7 +13,8 @@ cv2 = pytest.importorskip('cv2', reason='needs opencv-python-headless (pin in '
 from overhead_localization.camera import Intrinsics, PinholeCamera  # noqa: E402
 from overhead_localization.filter import FilterParams  # noqa: E402
 from overhead_localization.pose import RobotTag, wrap_angle  # noqa: E402
-from overhead_localization.render import RobotView, add_noise, blur, render, render_clean  # noqa
+from overhead_localization.render import (RobotView, add_noise, blur, render,  # noqa: E402
+                                          render_clean)
 from overhead_localization.roster import robot_tags, tag_geometry  # noqa: E402
 from overhead_localization.tracker import Tracker, TrackerParams, merge_boxes  # noqa: E402
 
@@ -88,8 +89,9 @@ def test_moving_robots_are_tracked_in_windows_between_full_scans():
     """Three robots at top speed (0.13 m/s, turning at up to 4 rad/s) for 90 frames: after the
     first scan cycle (scan_bands frames) each is tracked in every frame and measured in at
     least 95 % of them, windows only except one cycle every full_scan_every frames; poses
-    within 1 mm and 1.5 deg (the issue's heading max; 720p). (ArucoDetector misses about 2 % of the 19 px tags at 720p, with
-    any threshold windows tried: the filter's prediction bridges such a frame.)"""
+    within 1 mm and 1.5 deg (the issue's heading max; 720p). (ArucoDetector misses about 2 %
+    of the 19 px tags at 720p with every threshold window tried: the filter's prediction
+    bridges such a frame.)"""
     tr = tracker()
     bands = tr.params.scan_bands
     scans, worst_pos, worst_head, measured = 0, 0.0, 0.0, 0

@@ -6,7 +6,10 @@ cited in each module):
   render   synthetic overhead images of tagged robots (tests, benchmarks, the simulator later)
   detect   ArucoDetector with selectable corner refinement (and an edge-line fit), quad checks
   pose     planar pose from the corners by the floor-plane method; the roster's Localizer
+  filter   a per-robot constant-velocity pose filter: gating, persistent jumps, stale flag
+  roster   tag id -> robot (RobotTag list), tag size and height, from a roster mapping
+  tracker  search windows, banded full-frame scans, duplicate-id rule, filters: per frame
 
-OpenCV (cv2 with aruco) is imported only inside tags, render and detect functions, so camera
-and pose import without it.
+OpenCV (cv2 with aruco) is imported only inside tags, render and detect functions, so camera,
+pose, filter and roster import without it.
 """

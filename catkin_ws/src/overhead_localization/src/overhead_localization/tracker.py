@@ -122,7 +122,8 @@ class FrameResult:
     full_scan  whether this frame scanned a band of a full-frame scan (scan_box: which)
     windows    the search windows (u0, v0, u1, v1) [px, half-open] detected in
     timings    wall seconds: 'detect' (ArucoDetector), 'refine', 'pose' (planes + filters),
-               'total'; and 'cpu', the process CPU seconds of the whole call
+               'total'; and 'cpu', this thread's CPU seconds for the whole call (time.thread_time:
+               a node's other threads and other processes do not count)
     """
     stamp: float
     poses: Dict[str, TrackedPose] = field(default_factory=dict)
@@ -291,7 +292,7 @@ class Tracker:
 
     def process(self, stamp, gray):
         """Track the robots in one mono8 image taken at stamp [s]; returns a FrameResult."""
-        t_start, c_start = time.perf_counter(), time.process_time()
+        t_start, c_start = time.perf_counter(), time.thread_time()
         gray = self._check_image(gray)
         stamp = float(stamp)
         res = FrameResult(stamp)
@@ -392,7 +393,7 @@ class Tracker:
         self.frame += 1
         t3 = time.perf_counter()
         res.timings = {'detect': t1 - t0, 'refine': t2 - t1, 'pose': t3 - t2,
-                       'total': t3 - t_start, 'cpu': time.process_time() - c_start}
+                       'total': t3 - t_start, 'cpu': time.thread_time() - c_start}
         return res
 
     def _tag_of(self, name):
