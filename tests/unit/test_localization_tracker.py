@@ -87,11 +87,10 @@ def test_merge_boxes():
 
 def test_moving_robots_are_tracked_in_windows_between_full_scans():
     """Three robots at top speed (0.13 m/s, turning at up to 4 rad/s) for 90 frames: after the
-    first scan cycle (scan_bands frames) each is tracked in every frame and measured in at
-    least 95 % of them, windows only except one cycle every full_scan_every frames; poses
-    within 1 mm and 1.5 deg (the issue's heading max; 720p). (ArucoDetector misses about 2 %
-    of the 19 px tags at 720p with every threshold window tried: the filter's prediction
-    bridges such a frame.)"""
+    first scan cycle (scan_bands frames) each is tracked and measured in every frame, windows
+    only except one cycle every full_scan_every frames; poses within 1 mm and 1.5 deg (the
+    issue's heading max; 720p). ArucoDetector misses about 2 % of the 19 px tags at 720p with
+    every threshold window tried: such a tag is found from its predicted corners.)"""
     tr = tracker()
     bands = tr.params.scan_bands
     scans, worst_pos, worst_head, measured = 0, 0.0, 0.0, 0
@@ -118,7 +117,7 @@ def test_moving_robots_are_tracked_in_windows_between_full_scans():
     assert scans == 3 * bands
     print('moving robots, 720p: worst position %.3f mm, heading %.3f deg; %d of %d measured'
           % (1e3 * worst_pos, math.degrees(worst_head), measured, 3 * (90 - bands)))
-    assert measured >= 0.95 * 3 * (90 - bands)
+    assert measured == 3 * (90 - bands)
     assert worst_pos < 1e-3 and math.degrees(worst_head) < 1.5
 
 
@@ -257,6 +256,7 @@ def test_duplicate_across_two_search_windows_is_caught():
         res = tr.process(k * DT, frame(CAM720, robots, k))
         if k >= 10:
             assert 'robot7' not in res.poses, k
+            assert 'robot0' not in res.detected, k     # a 7 never passes for a 0
         if k == 10:
             assert not res.full_scan and len(res.windows) == 2
             assert 'tag id 7 seen twice in one frame: neither trusted' in res.warnings
@@ -284,6 +284,33 @@ def test_duplicate_in_another_band_is_caught_by_the_scan_cycle():
         assert 'robot0' in res.poses or k < tr.params.scan_bands
     assert first_warning is not None and first_warning < 10 + 8 + 2 * tr.params.scan_bands
     assert back is not None and back < 30 + 2 * tr.params.scan_bands + 1
+
+
+def test_a_tag_missed_in_its_window_is_found_from_its_predicted_corners():
+    """ArucoDetector made to miss robot7 in its window (as it does for ~2 % of 720p tags):
+    robot7 is still measured, from its predicted corners, and listed as recovered; its pose
+    is as accurate as a detection's. Its tag turned round by 90 degrees (another corner order)
+    or replaced by tag 100 is not recovered."""
+    tr = tracker(full_scan_every=1000)
+    real = tr.detector.candidates
+
+    def blind(gray, box=None, min_side=None):
+        return [c for c in real(gray, box, min_side) if c.tag_id != 7 or box in tr._bands]
+    tr.detector.candidates = blind
+    robots = [view(0, -0.3, 0.1, 0.2), view(7, 0.2, -0.1, 1.0), view(100, 0.4, 0.25, -2.5)]
+    for k in range(12):
+        t = k * DT
+        res = tr.process(t, frame(CAM720, robots, k))
+        if k >= tr.params.scan_bands:
+            assert not res.full_scan and 'robot7' in res.detected and res.recovered == ['robot7']
+            p = res.poses['robot7']
+            assert math.hypot(p.x - 0.2, p.y + 0.1) < 1e-3 and abs(wrap_angle(p.theta - 1)) < 0.01
+    turned = [robots[0], view(7, 0.2, -0.1, 1.0 + math.pi / 2), robots[2]]
+    res = tr.process(12 * DT, frame(CAM720, turned, 12))
+    assert 'robot7' not in res.detected
+    replaced = [robots[0], view(100, 0.2, -0.1, 1.0)]
+    res = tr.process(13 * DT, frame(CAM720, replaced, 13))
+    assert 'robot7' not in res.detected
 
 
 def test_stamps_going_back_reset_with_a_warning():

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .tags import opencv_dictionary
+from .tags import BLACK_CELLS, opencv_dictionary, tag_bitmap
 
 REFINEMENTS = ('none', 'subpix', 'contour', 'apriltag', 'lines')
 _CV_METHOD = {'none': 'CORNER_REFINE_NONE', 'subpix': 'CORNER_REFINE_SUBPIX',
@@ -212,6 +212,42 @@ def refine_lines_many(gray, quads, iterations=2, min_contrast=20.0):
 def refine_lines(img, corners, iterations=2, min_contrast=20.0):
     """One quad's corners (4 x 2 [px]) refined as refine_lines_many does; None on failure."""
     return refine_lines_many(np.asarray(img), [corners], iterations, min_contrast)[0]
+
+
+_CELL_CENTRES = np.array([(c + 1.5, r + 1.5) for r in range(BLACK_CELLS)
+                          for c in range(BLACK_CELLS)])       # official image cells, 10 x 10
+_SQUARE = np.array([(1.0, 1.0), (9.0, 1.0), (9.0, 9.0), (1.0, 9.0)])   # black square TL TR BR BL
+_PATTERNS = {}
+
+
+def tag_errors(gray, corners, tag_id, min_contrast=30.0):
+    """How many of the 64 cells of the black square (its black border ring and the 6 x 6 data
+    bits) at corners (4 x 2 px, official TL TR BR BL) disagree with tag_id's official image,
+    read at each cell's centre against the midpoint of the expected black and white means;
+    None when those means differ by less than min_contrast grey levels (no tag there).
+    tag36h11 codes differ in at least 11 bits under every rotation (the family's minimum
+    Hamming distance), so a count of 2 or less identifies the id and the corner order."""
+    pattern = _PATTERNS.get(tag_id)
+    if pattern is None:
+        pattern = _PATTERNS[tag_id] = tag_bitmap(tag_id)[1:-1, 1:-1].ravel() > 127
+    cv2 = _cv2()
+    H = cv2.getPerspectiveTransform(_SQUARE.astype(np.float32),
+                                    np.asarray(corners, dtype=np.float32))
+    q = np.column_stack([_CELL_CENTRES, np.ones(len(_CELL_CENTRES))]) @ H.T
+    uv = q[:, :2] / q[:, 2:3]
+    h, w = gray.shape[:2]
+    if not (np.all(np.isfinite(uv)) and uv.min() >= 0 and uv[:, 0].max() <= w - 1
+            and uv[:, 1].max() <= h - 1):
+        return None
+    x0, y0 = np.minimum(uv[:, 0].astype(int), w - 2), np.minimum(uv[:, 1].astype(int), h - 2)
+    fx, fy = uv[:, 0] - x0, uv[:, 1] - y0
+    g = gray.astype(np.float32) if gray.dtype != np.uint8 else gray
+    v = (g[y0, x0] * (1 - fx) * (1 - fy) + g[y0, x0 + 1] * fx * (1 - fy)
+         + g[y0 + 1, x0] * (1 - fx) * fy + g[y0 + 1, x0 + 1] * fx * fy)
+    white, black = v[pattern].mean(), v[~pattern].mean()
+    if white - black < min_contrast:
+        return None
+    return int(np.count_nonzero((v > (white + black) / 2) != pattern))
 
 
 class TagDetector:

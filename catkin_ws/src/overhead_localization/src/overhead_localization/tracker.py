@@ -27,6 +27,10 @@ Per frame (``Tracker.process(stamp, gray)``):
    no robot could connect within one scan cycle, is not trusted at all (neither copy): a
    warning names the id, the robot's filter is reset, and the id stays untrusted until a
    complete scan cycle sees it at one place only.
+   A tracked robot whose id no region found (ArucoDetector misses ~2 % of 19 px tags at
+   720p) is looked for at its predicted corners: they are refined like any candidate, and
+   accepted only when the tag's 64 cells read as its id with at most ``max_bit_errors``
+   wrong (detect.tag_errors).
 5. Poses by the floor-plane method (pose.Localizer, heading offsets from the roster), then
    each robot's PoseFilter; a gated-out measurement is listed with its reason.
 
@@ -39,7 +43,7 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from .detect import TagDetector
+from .detect import Detection, TagDetector, tag_errors
 from .filter import FilterParams, PoseFilter
 from .pose import Localizer, tag_corners, tag_corners_many
 from .roster import robot_tags, tag_geometry
@@ -75,6 +79,9 @@ class TrackerParams:
     full_scan_every  [frames]  a full-frame scan cycle starts at least this often (counted
                                from the previous cycle's start) while every robot is tracked
     scan_bands       [count]   bands a full-frame scan is split into, one band per frame
+    max_bit_errors   [count]   cells (of 64) that may read wrong when a tracked robot missed
+                               by ArucoDetector is found from its predicted corners
+                               (tag36h11's codes differ in >= 11 bits)
     window_margin    [m]       a search window's margin around the predicted tag outline;
                                it grows by twice the filter's max_speed times the time since
                                the robot's last measurement (the filter's gate, filter.py)
@@ -82,13 +89,15 @@ class TrackerParams:
     full_scan_every: int = 30
     scan_bands: int = 4
     window_margin: float = 0.01
+    max_bit_errors: int = 2
 
     def __post_init__(self):
-        for name in ('full_scan_every', 'scan_bands'):
+        for name in ('full_scan_every', 'scan_bands', 'max_bit_errors'):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError('TrackerParams.%s = %r: give a whole number >= 1'
-                                 % (name, value))
+            if isinstance(value, bool) or not isinstance(value, int) \
+                    or value < (0 if name == 'max_bit_errors' else 1):
+                raise ValueError('TrackerParams.%s = %r: give a whole number >= %d'
+                                 % (name, value, 0 if name == 'max_bit_errors' else 1))
         if not (isinstance(self.window_margin, (int, float)) and
                 math.isfinite(self.window_margin) and self.window_margin >= 0):
             raise ValueError('TrackerParams.window_margin = %r: give metres >= 0'
@@ -116,6 +125,7 @@ class FrameResult:
 
     poses      {name: TrackedPose} of the robots tracked now (not stale, id trusted)
     detected   names whose tag was measured and accepted by their filter in this frame
+    recovered  those of them found from their predicted corners, not by ArucoDetector
     warnings   human-readable problems (duplicate ids, stamps going back)
     rejected   (tag id, reason) of roster tags found but not used: refinement or shape checks
                failed, duplicate id, filter outlier
@@ -128,6 +138,7 @@ class FrameResult:
     stamp: float
     poses: Dict[str, TrackedPose] = field(default_factory=dict)
     detected: List[str] = field(default_factory=list)
+    recovered: List[str] = field(default_factory=list)
     warnings: List[str] = field(default_factory=list)
     rejected: List[Tuple[int, str]] = field(default_factory=list)
     full_scan: bool = False
@@ -357,6 +368,8 @@ class Tracker:
         kept = [(c, b) for c, b in found if c.tag_id not in duplicated]
         dets, rejected = self.detector.finish(gray, [c for c, _ in kept])
         res.rejected.extend(rejected)
+        recovered = self._recover(gray, estimates, counts)
+        dets.extend(recovered)
         from_band = {c.tag_id for c, b in kept if b}
         t2 = time.perf_counter()
 
@@ -379,6 +392,8 @@ class Tracker:
                 res.rejected.append((tag_id, reason))
             else:
                 res.detected.append(name)
+                if any(d.tag_id == tag_id for d in recovered):
+                    res.recovered.append(name)
         if band is not None:
             self._band += 1
             if self._band == len(self._bands):
@@ -395,6 +410,27 @@ class Tracker:
         res.timings = {'detect': t1 - t0, 'refine': t2 - t1, 'pose': t3 - t2,
                        'total': t3 - t_start, 'cpu': time.thread_time() - c_start}
         return res
+
+    def _recover(self, gray, estimates, counts):
+        """Detections of tracked robots that no region found, from their predicted black-square
+        corners refined by the edge-line fit, when the cells read as the robot's id."""
+        missing = [(name, est) for name, est in estimates.items()
+                   if self._tags[name] not in counts]
+        if not missing:
+            return []
+        corners = tag_corners_many([e.x for _, e in missing], [e.y for _, e in missing],
+                                   [e.theta for _, e in missing], self.tag_size,
+                                   self.tag_height)
+        uv = self.camera.project(corners.reshape(-1, 3)).reshape(-1, 4, 2)
+        guesses = [Detection(self._tags[name], uv[i]) for i, (name, _) in enumerate(missing)
+                   if np.all(np.isfinite(uv[i]))]
+        refined, _ = self.detector.finish(gray, guesses)   # failures: simply not found
+        out = []
+        for det in refined:
+            errors = tag_errors(gray, det.corners, det.tag_id)
+            if errors is not None and errors <= self.params.max_bit_errors:
+                out.append(det)
+        return out
 
     def _tag_of(self, name):
         return self._tags[name]
