@@ -213,6 +213,8 @@ def bench_localization(row, quick=False, apriltag_lib_rows=True):
                    use_apriltag_lib=apriltag_lib_rows)
     accuracy_rows(res, row, frames)
     speed_rows(row, 5 if quick else 20)
+    from localization_tracking import tracked_rows   # (this folder is on sys.path as a script)
+    tracked_rows(row, 60 if quick else 300)
 
 
 def _print_row(what, value, unit, conditions, goal='', met=None):

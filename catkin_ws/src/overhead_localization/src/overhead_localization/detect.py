@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .tags import opencv_dictionary
+from .tags import BLACK_CELLS, opencv_dictionary, tag_bitmap
 
 REFINEMENTS = ('none', 'subpix', 'contour', 'apriltag', 'lines')
 _CV_METHOD = {'none': 'CORNER_REFINE_NONE', 'subpix': 'CORNER_REFINE_SUBPIX',
@@ -32,6 +32,9 @@ _CV_METHOD = {'none': 'CORNER_REFINE_NONE', 'subpix': 'CORNER_REFINE_SUBPIX',
               'lines': 'CORNER_REFINE_NONE'}
 _CORNER_SHIFT = {'apriltag': -0.5}      # [px] to pixel centres at integers
 OPENCV_TO_OFFICIAL_ROLL = 2             # official corner i = OpenCV corner (i + 2) mod 4
+_NEXT, _PREV = [1, 2, 3, 0], [3, 0, 1, 2]  # corner / side index i + 1, i - 1 (np.roll is
+                                           # several times slower on these tiny arrays)
+_OFFICIAL = [(i + OPENCV_TO_OFFICIAL_ROLL) % 4 for i in range(4)]   # OpenCV corner of each
 
 
 @dataclass(frozen=True)
@@ -54,7 +57,7 @@ def signed_area(corners):
     (image y down), i.e. the printed face seen from the front."""
     c = np.asarray(corners, dtype=float)
     x, y = c[:, 0], c[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return 0.5 * float(np.dot(x, y[_NEXT]) - np.dot(x[_NEXT], y))
 
 
 def check_quad(corners, limits=QuadLimits()):
@@ -62,8 +65,8 @@ def check_quad(corners, limits=QuadLimits()):
     c = np.asarray(corners, dtype=float)
     if c.shape != (4, 2) or not np.all(np.isfinite(c)):
         return 'not four finite corners'
-    edges = np.roll(c, -1, axis=0) - c
-    cross = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
+    edges = c[_NEXT] - c
+    cross = edges[:, 0] * edges[_NEXT, 1] - edges[:, 1] * edges[_NEXT, 0]
     if not (np.all(cross > 0) or np.all(cross < 0)):
         return 'not convex'
     area = signed_area(c)
@@ -82,79 +85,169 @@ def _cv2():
     return cv2
 
 
-def _sample(img, pts):
-    """Bilinear samples of img (float32) at pts (... x 2 [px], centres at integers)."""
-    cv2 = _cv2()
-    flat = np.ascontiguousarray(pts.reshape(-1, 2), dtype=np.float32)
-    out = cv2.remap(img, flat[:, 0].reshape(1, -1), flat[:, 1].reshape(1, -1),
-                    interpolation=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    return out.reshape(pts.shape[:-1])
+class _Patches:
+    """The float32 patches (each quad's box plus PATCH_MARGIN px) of a frame stacked in one
+    image, so that all quads' profiles come from one cv2.remap: per-quad remaps cost numpy and
+    OpenCV call overhead, and a float copy of the whole frame costs more than its patches.
+    sample() clamps every point to its own quad's patch (the border replicated)."""
+
+    def __init__(self, gray, quads, margin):
+        h, w = gray.shape[:2]
+        lo = np.floor(quads.min(axis=1)).astype(int) - margin                  # N x 2
+        hi = np.ceil(quads.max(axis=1)).astype(int) + margin + 1
+        lo = np.maximum(lo, 0)
+        hi = np.minimum(hi, (w, h))
+        size = np.maximum(hi - lo, 1)
+        rows = np.concatenate([[0], np.cumsum(size[:, 1])])
+        self.image = np.zeros((int(rows[-1]), int(size[:, 0].max())), np.float32)
+        for i in range(len(quads)):
+            (u0, v0), (u1, v1) = lo[i], hi[i]
+            self.image[rows[i]:rows[i] + v1 - v0, :u1 - u0] = gray[v0:v1, u0:u1]
+        self.shift = (np.column_stack([np.zeros(len(quads)), rows[:-1]]) - lo).astype(float)
+        self.top = (np.column_stack([np.zeros(len(quads)), rows[:-1]])).astype(float)
+        self.bottom = self.top + size - 1
+
+    def sample(self, pts):
+        """Bilinear samples at pts (N x ... x 2 [px] in full-image pixels, centres at
+        integers): quad i's points are read from its own patch."""
+        extra = (1,) * (pts.ndim - 2)
+        shape = (len(pts),) + extra + (2,)
+        # np.minimum/maximum: np.clip with broadcast bounds is several times slower here
+        p = np.minimum(np.maximum(pts + self.shift.reshape(shape), self.top.reshape(shape)),
+                       self.bottom.reshape(shape)).astype(np.float32)
+        flat = p.reshape(1, -1, 2)
+        cv2 = _cv2()
+        out = cv2.remap(self.image, flat[..., 0], flat[..., 1], interpolation=cv2.INTER_LINEAR,
+                        borderMode=cv2.BORDER_REPLICATE)
+        return out.reshape(pts.shape[:-1]).astype(float)
 
 
-def refine_lines(img, corners, iterations=2, min_contrast=20.0):
-    """Corners (4 x 2 [px], any consistent winding) refined by fitting a line to each side of
-    the black square and intersecting neighbours: along each side, at 15..85 % of its length,
-    the dark-to-light edge is found on the side's outward normal where the grey level crosses
-    the mean of the inner (black border) and outer (white border) levels. The profile reaches
-    0.8 of a cell (the black border is one cell wide) either side. Returns None when a side has
-    fewer than 4 usable samples. All four sides are sampled in one cv2.remap per iteration."""
-    c = np.asarray(corners, dtype=float).copy()
-    img = np.asarray(img, dtype=np.float32)
+PATCH_MARGIN = 8     # [px] around a quad's box: the profiles' reach plus the corners' moves
+_SPACES = {}
+
+
+def _space(lo, hi, n):
+    """np.linspace(lo, hi, n), cached (linspace costs more than the refinement's arithmetic)."""
+    key = (lo, hi, n)
+    out = _SPACES.get(key)
+    if out is None:
+        out = _SPACES[key] = np.linspace(lo, hi, n)
+    return out
+
+
+def refine_lines_many(gray, quads, iterations=2, min_contrast=20.0):
+    """Corners of many quads (N x 4 x 2 [px], each in a consistent winding) refined at once
+    by fitting a line to each side of the black square and intersecting neighbours; a list of
+    N arrays (4 x 2), None where a quad failed.
+
+    Along each side, at 15..85 % of its length, the dark-to-light edge is found on the side's
+    outward normal where the grey level crosses the mean of the inner (black border) and outer
+    (white border) levels; the profile reaches 0.8 of a cell (the black border is one cell
+    wide) either side, in steps of at most 0.25 px. A quad fails when a side has fewer than 4
+    usable samples, two neighbouring lines are parallel, or a corner moves by more than 3 px
+    in one iteration (not a clean square). Every quad of a frame goes through one set of numpy
+    operations: per-quad calls cost about 1.5 ms each in call overhead alone (NOTES.md)."""
+    c = np.array(quads, dtype=float).reshape(-1, 4, 2)
+    n_quads = len(c)
+    alive = np.ones(n_quads, bool)
+    if n_quads == 0:
+        return []
+    patches = _Patches(gray, c, PATCH_MARGIN)
     for _ in range(iterations):
-        a, b = c, np.roll(c, -1, axis=0)                 # side i runs from corner i to i + 1
-        length = np.hypot(*(b - a).T)
-        t = (b - a) / length[:, None]
-        n = np.column_stack([t[:, 1], -t[:, 0]])
-        n *= np.sign(np.sum(n * ((a + b) / 2 - c.mean(axis=0)), axis=1))[:, None]  # outward
-        reach = min(max(0.8 * length.mean() / 8.0, 1.5), 4.0)
-        d = np.linspace(-reach, reach, int(math.ceil(2 * reach / 0.25)) + 1)
-        f = np.linspace(0.15, 0.85, max(6, int(length.mean() / 1.5)))
-        base = a[:, None, :] + f[None, :, None] * (b - a)[:, None, :]         # 4 x k x 2
-        pts = base[:, :, None, :] + d[None, None, :, None] * n[:, None, None, :]
-        prof = _sample(img, pts)                         # 4 x k x len(d), inside -> outside
-        lo, hi = prof[..., :2].mean(axis=-1), prof[..., -2:].mean(axis=-1)
+        a, b = c, c[:, _NEXT]                            # side i runs from corner i to i + 1
+        length = np.hypot(*np.moveaxis(b - a, -1, 0))                           # N x 4
+        t = (b - a) / np.where(length > 0, length, 1.0)[..., None]
+        n = np.stack([t[..., 1], -t[..., 0]], axis=-1)
+        outward = np.sum(n * ((a + b) / 2 - c.sum(axis=1, keepdims=True) / 4), axis=-1)
+        n *= np.where(outward < 0, -1.0, 1.0)[..., None]
+        mean_len = length.sum(axis=1) / 4                                         # N
+        reach = np.clip(0.8 * mean_len / 8.0, 1.5, 4.0)
+        nd = int(math.ceil(2 * reach.max() / 0.25)) + 1
+        d = _space(-1.0, 1.0, nd)[None, :] * reach[:, None]                     # N x nd
+        k = max(6, int(mean_len.max() / 1.5))
+        f = _space(0.15, 0.85, k)
+        base = a[:, :, None, :] + f[None, None, :, None] * (b - a)[:, :, None, :]  # N4k2
+        pts = base[:, :, :, None, :] + d[:, None, None, :, None] * n[:, :, None, None, :]
+        prof = patches.sample(pts)                     # N x 4 x k x nd, inside -> outside
+        lo, hi = (prof[..., 0] + prof[..., 1]) / 2, (prof[..., -1] + prof[..., -2]) / 2
         mid = (lo + hi) / 2
         above = prof >= mid[..., None]
         j = np.argmax(above, axis=-1)
-        ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=-1)
-        if np.any(ok.sum(axis=1) < 4):
-            return None
+        ok = (hi - lo > min_contrast) & (j > 0) & above.any(axis=-1)             # N x 4 x k
+        alive &= np.all(ok.sum(axis=2) >= 4, axis=1)
         jm = np.maximum(j - 1, 0)
-        i0 = np.take_along_axis(prof, jm[..., None], -1)[..., 0]
-        i1 = np.take_along_axis(prof, j[..., None], -1)[..., 0]
+        flat = prof.reshape(-1, prof.shape[-1])
+        rows = np.arange(len(flat))
+        i0 = flat[rows, jm.ravel()].reshape(jm.shape)
+        i1 = flat[rows, j.ravel()].reshape(j.shape)
         frac = (mid - i0) / np.where(i1 > i0, i1 - i0, 1.0)
-        offset = d[jm] + frac * (d[1] - d[0])
-        q = base + offset[..., None] * n[:, None, :]                          # 4 x k x 2
-        lines = []
-        for i in range(4):
-            qi = q[i][ok[i]]
-            m = qi.mean(axis=0)
-            _, _, vt = np.linalg.svd(qi - m, full_matrices=False)
-            lines.append((m, vt[0]))
-        new = np.empty_like(c)
-        for i in range(4):
-            (p1, d1), (p2, d2) = lines[i - 1], lines[i]      # corner i ends side i-1
-            A = np.column_stack([d1, -d2])
-            if abs(np.linalg.det(A)) < 1e-9:
-                return None
-            s = np.linalg.solve(A, p2 - p1)
-            new[i] = p1 + s[0] * d1
-        if np.max(np.hypot(*(new - c).T)) > 3.0:
-            return None                                  # ran away: not a clean square
-        c = new
-    return c
+        step = d[:, 1] - d[:, 0]
+        offset = d[:, 0][:, None, None] + (jm + frac) * step[:, None, None]      # N x 4 x k
+        q = base + offset[..., None] * n[:, :, None, :]                          # N4k2
+        # Total-least-squares line per side: the centroid of the usable samples and the
+        # principal axis of their 2 x 2 scatter, 0.5 atan2(2 sxy, sxx - syy).
+        w = ok.astype(float)
+        cnt = np.maximum(w.sum(axis=2), 1.0)
+        m = (w[..., None] * q).sum(axis=2) / cnt[..., None]                       # N x 4 x 2
+        dq = (q - m[:, :, None, :]) * np.sqrt(w)[..., None]
+        sxx = np.sum(dq[..., 0] ** 2, axis=2)
+        syy = np.sum(dq[..., 1] ** 2, axis=2)
+        sxy = np.sum(dq[..., 0] * dq[..., 1], axis=2)
+        phi = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+        u = np.stack([np.cos(phi), np.sin(phi)], axis=-1)                         # N x 4 x 2
+        # Corner i ends side i - 1 and starts side i: p1 + s d1 = p2 + r d2 (Cramer's rule).
+        p1, d1, p2, d2 = m[:, _PREV], u[:, _PREV], m, u
+        det = d1[..., 1] * d2[..., 0] - d1[..., 0] * d2[..., 1]
+        alive &= np.all(np.abs(det) >= 1e-9, axis=1)
+        e = p2 - p1
+        s = (e[..., 1] * d2[..., 0] - e[..., 0] * d2[..., 1]) / np.where(
+            np.abs(det) >= 1e-9, det, 1.0)
+        new = p1 + s[..., None] * d1
+        moved = np.max(np.hypot(*np.moveaxis(new - c, -1, 0)), axis=1)
+        alive &= moved <= 3.0                            # ran away: not a clean square
+        c = np.where(alive[:, None, None], new, c)
+    return [c[i] if alive[i] else None for i in range(n_quads)]
 
 
-def _refine_in_patch(gray, corners, margin=8):
-    """refine_lines on a float32 copy of the quad's box plus margin [px] only."""
+def refine_lines(img, corners, iterations=2, min_contrast=20.0):
+    """One quad's corners (4 x 2 [px]) refined as refine_lines_many does; None on failure."""
+    return refine_lines_many(np.asarray(img), [corners], iterations, min_contrast)[0]
+
+
+_CELL_CENTRES = np.array([(c + 1.5, r + 1.5) for r in range(BLACK_CELLS)
+                          for c in range(BLACK_CELLS)])       # official image cells, 10 x 10
+_SQUARE = np.array([(1.0, 1.0), (9.0, 1.0), (9.0, 9.0), (1.0, 9.0)])   # black square TL TR BR BL
+_PATTERNS = {}
+
+
+def tag_errors(gray, corners, tag_id, min_contrast=30.0):
+    """How many of the 64 cells of the black square (its black border ring and the 6 x 6 data
+    bits) at corners (4 x 2 px, official TL TR BR BL) disagree with tag_id's official image,
+    read at each cell's centre against the midpoint of the expected black and white means;
+    None when those means differ by less than min_contrast grey levels (no tag there).
+    tag36h11 codes differ in at least 11 bits under every rotation (the family's minimum
+    Hamming distance), so a count of 2 or less identifies the id and the corner order."""
+    pattern = _PATTERNS.get(tag_id)
+    if pattern is None:
+        pattern = _PATTERNS[tag_id] = tag_bitmap(tag_id)[1:-1, 1:-1].ravel() > 127
+    cv2 = _cv2()
+    H = cv2.getPerspectiveTransform(_SQUARE.astype(np.float32),
+                                    np.asarray(corners, dtype=np.float32))
+    q = np.column_stack([_CELL_CENTRES, np.ones(len(_CELL_CENTRES))]) @ H.T
+    uv = q[:, :2] / q[:, 2:3]
     h, w = gray.shape[:2]
-    u0 = max(int(np.floor(corners[:, 0].min())) - margin, 0)
-    v0 = max(int(np.floor(corners[:, 1].min())) - margin, 0)
-    u1 = min(int(np.ceil(corners[:, 0].max())) + margin + 1, w)
-    v1 = min(int(np.ceil(corners[:, 1].max())) + margin + 1, h)
-    origin = np.array([u0, v0], float)
-    refined = refine_lines(gray[v0:v1, u0:u1].astype(np.float32), corners - origin)
-    return None if refined is None else refined + origin
+    if not (np.all(np.isfinite(uv)) and uv.min() >= 0 and uv[:, 0].max() <= w - 1
+            and uv[:, 1].max() <= h - 1):
+        return None
+    x0, y0 = np.minimum(uv[:, 0].astype(int), w - 2), np.minimum(uv[:, 1].astype(int), h - 2)
+    fx, fy = uv[:, 0] - x0, uv[:, 1] - y0
+    g = gray.astype(np.float32) if gray.dtype != np.uint8 else gray
+    v = (g[y0, x0] * (1 - fx) * (1 - fy) + g[y0, x0 + 1] * fx * (1 - fy)
+         + g[y0 + 1, x0] * (1 - fx) * fy + g[y0 + 1, x0 + 1] * fx * fy)
+    white, black = v[pattern].mean(), v[~pattern].mean()
+    if white - black < min_contrast:
+        return None
+    return int(np.count_nonzero((v > (white + black) / 2) != pattern))
 
 
 class TagDetector:
@@ -175,44 +268,89 @@ class TagDetector:
         self.refinement = refinement
         self.limits = limits
         self.remove_duplicates = remove_duplicates
+        self._params = p
         self._detector = cv2.aruco.ArucoDetector(opencv_dictionary(), p)
+        self._by_rate = {}        # minMarkerPerimeterRate -> ArucoDetector, for crops
         self.rejected = []        # (id, reason) of the last detect() call
+
+    def _detector_for(self, min_side, crop_size):
+        """An ArucoDetector whose smallest accepted perimeter is 4 min_side [px] in a crop of
+        crop_size [px] (its longer side). ArucoDetector states the limit relative to the
+        image (minMarkerPerimeterRate, default 0.03): in an 80 px crop that is 2.4 px, and
+        the noise's tiny contours become candidates; with the tags' known size they are
+        dropped early, which halves the cost of a crop (measured: 0.46 -> 0.23 ms at 1080p).
+        Rates are rounded down to 0.05 so that few detectors are made."""
+        rate = math.floor(4.0 * min_side / max(crop_size, 1) / 0.05) * 0.05   # never above
+        if rate <= self._params.minMarkerPerimeterRate:
+            return self._detector
+        det = self._by_rate.get(rate)
+        if det is None:
+            cv2 = _cv2()
+            p = cv2.aruco.DetectorParameters()
+            for name in dir(self._params):
+                if not name.startswith('_'):
+                    try:
+                        setattr(p, name, getattr(self._params, name))
+                    except (AttributeError, TypeError):
+                        pass      # methods and read-only fields
+            p.minMarkerPerimeterRate = rate
+            det = self._by_rate[rate] = cv2.aruco.ArucoDetector(opencv_dictionary(), p)
+        return det
+
+    def candidates(self, gray, box=None, min_side=None):
+        """Decoded tags before the edge-line refinement and the shape checks: Detections in
+        full-image pixels (official corner order, half-pixel shift applied), from the whole
+        mono8 image or only inside box (u0, v0, u1, v1) [px, half-open] (ROI tracking,
+        reference 8.2). The tracker gathers these from all its windows first, so that a tag
+        seen by two windows is refined once. min_side [px]: tags whose black square's sides
+        are shorter than this in the image need not be found (saves time in small crops)."""
+        origin = np.zeros(2)
+        if box is not None:
+            u0, v0, u1, v1 = (int(b) for b in box)
+            u0, v0 = max(u0, 0), max(v0, 0)
+            # a contiguous copy: detectMarkers on a strided view costs more than the copy
+            gray = np.ascontiguousarray(gray[v0:v1, u0:u1])
+            origin = np.array([u0, v0], float)
+            if gray.size == 0:
+                return []
+        det = self._detector if min_side is None else self._detector_for(min_side,
+                                                                          max(gray.shape))
+        corners, ids, _ = det.detectMarkers(gray)
+        if ids is None:
+            return []
+        shift = _CORNER_SHIFT.get(self.refinement, 0.0) + origin
+        return [Detection(int(tag_id), quad.reshape(4, 2)[_OFFICIAL].astype(float) + shift)
+                for quad, tag_id in zip(corners, ids.ravel())]
+
+    def finish(self, gray, candidates):
+        """(Detections, rejected): the candidates refined ('lines', all in one batch) and
+        shape-checked in the full mono8 image; rejected lists (tag id, reason)."""
+        rejected, quads = [], [c.corners for c in candidates]
+        if self.refinement == 'lines':
+            quads = refine_lines_many(gray, quads)
+        out = []
+        for cand, quad in zip(candidates, quads):
+            if quad is None:
+                rejected.append((cand.tag_id, 'edge refinement failed'))
+                continue
+            reason = check_quad(quad, self.limits)
+            if reason is not None:
+                rejected.append((cand.tag_id, reason))
+                continue
+            out.append(Detection(cand.tag_id, quad))
+        return out, rejected
 
     def detect(self, gray, box=None):
         """Detections in a mono8 image (H x W uint8), or only inside its box (u0, v0, u1, v1)
         [px, half-open] with corners still in full-image pixels (ROI tracking, reference 8.2);
         the last call's rejects in .rejected."""
-        origin = np.zeros(2)
-        if box is not None:
-            u0, v0, u1, v1 = (int(b) for b in box)
-            u0, v0 = max(u0, 0), max(v0, 0)
-            gray = gray[v0:v1, u0:u1]
-            origin = np.array([u0, v0], float)
-        corners, ids, _ = self._detector.detectMarkers(gray)
-        self.rejected = []
-        if ids is None:
-            return []
-        shift = _CORNER_SHIFT.get(self.refinement, 0.0)
-        found = {}
-        for quad, tag_id in zip(corners, ids.ravel()):
-            c = np.roll(quad.reshape(4, 2).astype(float), -OPENCV_TO_OFFICIAL_ROLL, axis=0)
-            c += shift
-            if self.refinement == 'lines':
-                refined = _refine_in_patch(gray, c)
-                if refined is None:
-                    self.rejected.append((int(tag_id), 'edge refinement failed'))
-                    continue
-                c = refined
-            c += origin
-            reason = check_quad(c, self.limits)
-            if reason is not None:
-                self.rejected.append((int(tag_id), reason))
-                continue
-            found.setdefault(int(tag_id), []).append(c)
-        out = []
-        for tag_id, quads in found.items():
-            if len(quads) > 1 and self.remove_duplicates:
-                self.rejected.append((tag_id, 'seen %d times' % len(quads)))
-                continue
-            out.extend(Detection(tag_id, q) for q in quads)
-        return out
+        found, self.rejected = self.finish(gray, self.candidates(gray, box))
+        if not self.remove_duplicates:
+            return found
+        counts = {}
+        for det in found:
+            counts[det.tag_id] = counts.get(det.tag_id, 0) + 1
+        for tag_id, n in counts.items():
+            if n > 1:
+                self.rejected.append((tag_id, 'seen %d times' % n))
+        return [det for det in found if counts[det.tag_id] == 1]
