@@ -167,7 +167,7 @@ def test_the_overlay_only_while_someone_listens_and_diagnostics(node):
      '~robots: expected {robot: {tag_id'),
     ({'robots': ROBOTS, 'tag_size': 0.04, 'tag_height': 0.05}, "the camera's pose: none given"),
     ({'robots': {'a': {'tag_id': 1}, 'b': {'tag_id': 1}}, 'tag_size': 0.04, 'tag_height': 0.05,
-      'reference_tags': REFS}, 'tag 1 is given to both a and b'),
+      'reference_tags': REFS}, "tag_id 1 is also a's"),
 ])
 def test_bad_parameters_stop_the_node_with_the_fix(ros, params, words):
     rospy.set_param(NODE, params)

@@ -17,12 +17,12 @@ def test_the_roster_from_the_nodes_parameters():
 
 @pytest.mark.parametrize('robots, size, height, words', [
     (None, 0.04, 0.05, '~robots: expected {robot: {tag_id'),
-    ({'a': {'tag_id': 1}, 'b': {'tag_id': 1}}, 0.04, 0.05, 'tag 1 is given to both a and b'),
-    ({'a': {'tag_id': 900}}, 0.04, 0.05, 'expected a tag36h11 id 0..586'),
-    ({'a': {'tag': 1}}, 0.04, 0.05, '~robots.a: expected {tag_id, heading_offset_deg}'),
+    ({'a': {'tag_id': 1}, 'b': {'tag_id': 1}}, 0.04, 0.05, "tag_id 1 is also a's"),
+    ({'a': {'tag_id': 900}}, 0.04, 0.05, 'tag_id 900 is not a tag36h11 id'),
+    ({'a': {'tag': 1}}, 0.04, 0.05, '~robots.a.tag: unknown key'),
     ({'a': {'tag_id': 1, 'size': 2}}, 0.04, 0.05, '~robots.a.size: unknown key'),
-    ({'a': {'tag_id': 1}}, None, 0.05, '~tag_size: expected a number > 0'),
-    ({'a': {'tag_id': 1}}, 0.04, -1.0, '~tag_height: expected a number >= 0'),
+    ({'a': {'tag_id': 1}}, None, 0.05, 'tag_size None must be a number > 0'),
+    ({'a': {'tag_id': 1}}, 0.04, -1.0, 'tag_height -1.0 must be a number >= 0'),
 ])
 def test_bad_robot_parameters_are_refused_with_the_fix(robots, size, height, words):
     with pytest.raises(ValueError) as e:

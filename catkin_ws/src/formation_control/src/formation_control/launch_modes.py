@@ -112,7 +112,8 @@ def driver_params(modes, robot, profile, roster=None, source='the roster'):
 def localization_params(modes, scn, profile, roster=None, camera_pose_file=''):
     """The overhead localization's private parameters (camera mode; the node imports nothing
     from this package): the robots' tags (the roster's, or robot k on tag k in the simulator,
-    camera_setup.team_tags) and the camera's pose: ``camera_pose_file`` (the calibration's
+    camera_setup.team_tags), the profile's top speed and turn rate (the filter's gates) and the
+    camera's pose: ``camera_pose_file`` (the calibration's
     YAML) when given, else the scenario camera's (camera_setup: reference tags to calibrate
     from, or its pose by hand with ``calibrate: false``). Raises LaunchModeError with the fix
     for real robots without a roster."""
@@ -122,6 +123,8 @@ def localization_params(modes, scn, profile, roster=None, camera_pose_file=''):
                               'from a roster. Fix: give roster:=FILE')
     tags = team_tags(scn, profile, roster)
     params = camera_setup(scn, profile, tags).localization_params(tags)
+    # the filter's gates: the fastest the robots can drive and turn
+    params.update(max_speed=round(profile.max_v, 6), max_turn_rate=round(profile.max_w, 6))
     if camera_pose_file:
         params.pop('camera_pose', None)
         params['camera_pose_file'] = str(camera_pose_file)

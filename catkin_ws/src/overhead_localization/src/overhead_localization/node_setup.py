@@ -2,14 +2,11 @@
 parameters, and where the camera's pose in ``world`` comes from (a calibration file, a pose by
 hand, or reference tags to calibrate from). Errors name the parameter and the fix.
 """
-import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from .camera import PinholeCamera
 from .pose import RobotTag
-
-TAG36H11_CODES = 587
 
 
 @dataclass(frozen=True)
@@ -20,45 +17,31 @@ class Roster:
     tag_height: float
 
 
-def _positive(name, v, zero_ok=False):
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
-            or v < 0 or (v == 0 and not zero_ok):
-        raise ValueError('~%s: expected a number %s 0 [m], got %r. Fix: give the roster\'s %s'
-                         % (name, '>=' if zero_ok else '>', v, name))
-    return float(v)
-
-
 def roster_from_params(robots, tag_size, tag_height):
     """The Roster from the node's ~robots ({robot: {tag_id, heading_offset_deg}}), ~tag_size
-    and ~tag_height."""
+    and ~tag_height (checked by roster.robot_tags and roster.tag_geometry)."""
+    from . import roster as roster_mod
     if not isinstance(robots, dict) or not robots:
         raise ValueError('~robots: expected {robot: {tag_id: N, heading_offset_deg: 0}}, got %r. '
                          'Fix: give the roster\'s robots (team.launch does)' % (robots,))
-    out, by_tag = [], {}
+    entries = []
     for name, entry in sorted(robots.items()):
-        if not isinstance(entry, dict) or 'tag_id' not in entry:
+        if not isinstance(entry, dict):
             raise ValueError('~robots.%s: expected {tag_id, heading_offset_deg}, got %r. Fix: '
                              'give its tag id' % (name, entry))
         unknown = sorted(set(entry) - {'tag_id', 'heading_offset_deg'})
         if unknown:
             raise ValueError('~robots.%s.%s: unknown key. Fix: use tag_id, heading_offset_deg'
                              % (name, unknown[0]))
-        tag = entry['tag_id']
-        if isinstance(tag, bool) or not isinstance(tag, int) or not 0 <= tag < TAG36H11_CODES:
-            raise ValueError('~robots.%s.tag_id: expected a tag36h11 id 0..586, got %r. Fix: '
-                             'give the printed tag\'s id' % (name, tag))
-        if tag in by_tag:
-            raise ValueError('~robots: tag %d is given to both %s and %s. Fix: give each robot '
-                             'its own tag' % (tag, by_tag[tag], name))
-        by_tag[tag] = name
-        off = entry.get('heading_offset_deg', 0.0)
-        if isinstance(off, bool) or not isinstance(off, (int, float)) or not math.isfinite(off):
-            raise ValueError('~robots.%s.heading_offset_deg: expected a number, got %r. Fix: '
-                             'give the tag\'s turn against the robot\'s forward [deg]'
-                             % (name, off))
-        out.append(RobotTag(str(name), tag, math.radians(off)))
-    return Roster(tuple(out), _positive('tag_size', tag_size),
-                  _positive('tag_height', tag_height, zero_ok=True))
+        entries.append(dict(entry, name=str(name)))
+    doc = {'robots': entries, 'tag_size': tag_size, 'tag_height': tag_height}
+    try:
+        tags = roster_mod.robot_tags(doc)
+        size, height = roster_mod.tag_geometry(doc)
+    except ValueError as e:
+        raise ValueError('~robots, ~tag_size, ~tag_height: %s. Fix: give the roster\'s '
+                         '(team.launch does)' % e) from None
+    return Roster(tuple(tags), size, height)
 
 
 @dataclass
@@ -122,32 +105,22 @@ class PoseSource:
         return self.result.camera(intrinsics)
 
 
-@dataclass
-class Frame:
-    """What the tracker made of one image."""
-    poses: dict          # robot -> pose (x, y, theta attributes) published for it
-    detected: set        # robots whose tag was found
-    detections: list     # detect.Detection of the roster's tags
-    warnings: list       # texts
-    full_scan: bool = True
-
-
-class FullFrameTracker:
-    """Interim: every image searched whole, no filter (tracker.Tracker replaces it)."""
-
-    def __init__(self, camera, roster, refinement='lines', stale_after=0.5, full_scan_every=15,
-                 distortion=None):
-        from .detect import TagDetector
-        from .pose import Localizer
-        self.detector = TagDetector(refinement)
-        self.localizer = Localizer(camera, roster.robots, roster.tag_size, roster.tag_height)
-
-    def process(self, t, gray):
-        dets = self.detector.detect(gray)
-        poses, rejected = self.localizer.locate(dets)
-        known = [d for d in dets if d.tag_id in self.localizer.by_id]
-        return Frame(poses, set(poses), known, ['tag %d rejected: %s' % r for r in rejected])
-
-
-def make_tracker(camera, roster, **kw):
-    return FullFrameTracker(camera, roster, **kw)
+def make_tracker(camera, roster, refinement='lines', stale_after=0.5, full_scan_every=30,
+                 max_speed=0.13, max_turn_rate=4.0):
+    """The node's tracker.Tracker: the roster's tags, the filter's stale time [s] and the
+    robots' top speed [m/s] and turn rate [rad/s] (its gates), a full-frame scan cycle at least
+    every ``full_scan_every`` images, corners refined by ``refinement``."""
+    from .detect import REFINEMENTS, TagDetector
+    from .filter import FilterParams
+    from .tracker import Tracker, TrackerParams, detector_params
+    if refinement not in REFINEMENTS:
+        raise ValueError('~refinement: %r is not one of %s. Fix: use lines (the default)'
+                         % (refinement, ', '.join(REFINEMENTS)))
+    tracker = Tracker(camera, roster.robots, roster.tag_size, roster.tag_height,
+                      params=TrackerParams(full_scan_every=int(full_scan_every)),
+                      filter_params=FilterParams(stale_after=float(stale_after),
+                                                 max_speed=float(max_speed),
+                                                 max_turn_rate=float(max_turn_rate)))
+    if refinement != 'lines':   # the tracker's default detector refines with lines
+        tracker.detector = TagDetector(refinement, **detector_params(tracker.cell_px or 0.0))
+    return tracker
