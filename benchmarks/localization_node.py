@@ -19,7 +19,7 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, '..', 'catkin_ws', 'src', 'overhead_localization', 'src'))
+sys.path.append(os.path.join(HERE, '..', 'catkin_ws', 'src', 'overhead_localization', 'src'))
 
 ROBOTS = 4
 RATE = 15.0          # [Hz wall] images
@@ -57,7 +57,11 @@ def bench_stamp_to_tf(env, row):
         'camera_pose': {'position': [0.0, 0.0, 2.0], 'tilt_deg': [0.0, 0.0], 'yaw_deg': 0.0}})
     node = subprocess.Popen(['rosrun', 'overhead_localization', 'overhead_localization'],
                             env=env.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    arrived = {}
+    arrived, processing = {}, []
+    from overhead_localization.msg import LocalizedFrame
+
+    def on_frame(msg):
+        processing.append(msg.processing_time * 1e3)
 
     def on_tf(msg):
         now = time.time()
@@ -67,6 +71,8 @@ def bench_stamp_to_tf(env, row):
     info = rospy.Publisher('/overhead_camera/camera_info', CameraInfo, queue_size=1, latch=True)
     pub = rospy.Publisher('/overhead_camera/image_raw', Image, queue_size=1)
     sub = rospy.Subscriber('/tf', TFMessage, on_tf, queue_size=100)
+    frames_sub = rospy.Subscriber('/overhead_localization/frames', LocalizedFrame, on_frame,
+                                  queue_size=100)
     m = CameraInfo(width=1920, height=1080, distortion_model='plumb_bob', D=[0.0] * 5,
                    K=[float(v) for v in cam.K.ravel()])
     info.publish(m)
@@ -89,6 +95,7 @@ def bench_stamp_to_tf(env, row):
         time.sleep(max(0.0, t_next - time.monotonic()))
     time.sleep(1.0)
     sub.unregister()
+    frames_sub.unregister()
     node.terminate()
     node.wait(10)
     lat = [(arrived[s] - s * 1e-9) * 1e3 for s in sent if s in arrived]
@@ -99,9 +106,11 @@ def bench_stamp_to_tf(env, row):
     half = len(lat) // 2
     med, p99 = statistics.median(lat), percentile(lat, 99)
     row('localization: image stamp -> TF', '%.1f / %.1f' % (med, p99), 'ms',
-        'median / p99; 1080p, %d tags, %g Hz wall, %d of %d images; halves %.1f / %.1f ms'
+        'median / p99; 1080p, %d tags, %g Hz wall, %d of %d images; halves %.1f / %.1f ms; '
+        'in the node (arrival to poses) median %.1f ms, the rest is the image\'s transport'
         % (ROBOTS, RATE, len(lat), len(sent), statistics.median(lat[:half]),
-           statistics.median(lat[half:])), '<= 10 median', med <= 10.0)
+           statistics.median(lat[half:]), statistics.median(processing) if processing else -1),
+        '<= 10 median', med <= 10.0)
 
 
 def bench_e4_camera(row):
