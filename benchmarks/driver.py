@@ -13,14 +13,12 @@ Rows:
   reconnection: wall time from an emulator's return to the driver's first command to it;
   E4 in hil: the real-time factor of e4_leader_failure in hil against ideal mode, in one run.
 """
-import json
-import warnings
-import os
 import statistics
-import subprocess
-import tempfile
 import threading
 import time
+import warnings
+
+from runs import ratio_row, scenario_rtf
 
 GEOMETRY = ['_wheel_radius:=0.0205', '_axle:=0.053']
 # queue_size=None is rospy's synchronous publisher, on purpose (rospy warns as if it were unset)
@@ -210,22 +208,11 @@ def bench_reconnect(env, row, repeats=5):
 
 
 def bench_e4_hil(row):
-    rtf = {}
-    for sim in ('true', 'hil'):
-        out = tempfile.mkdtemp(prefix='fc_bench_e4_%s_' % sim)
-        res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', 'e4_leader_failure',
-                              '--out', out, '--quiet', '--sim', sim], check=False,
-                             stdout=subprocess.DEVNULL)
-        with open(os.path.join(out, 'report.json')) as f:
-            rep = json.load(f)
-        rtf[sim] = (rep['real_time_factor'], res.returncode == 0)
-    (ideal, ok_i), (hil, ok_h) = rtf['true'], rtf['hil']
-    counted = ok_i and ok_h
-    row('E4 run RTF, hil / ideal', '%.1fx / %.1fx' % (hil, ideal), '',
-        'ratio %.2f, one run each%s' % (hil / ideal, '' if counted else
-                                         '; a run FAILED (ideal passed %s, hil passed %s): not '
-                                         'counted' % (ok_i, ok_h)),
-        'ratio >= 0.5', hil / ideal >= 0.5 if counted else None)
+    counted, ratio, value, cond = ratio_row(
+        row, ('hil', 'ideal'), scenario_rtf('e4_leader_failure', '--sim', 'hil'),
+        scenario_rtf('e4_leader_failure'), 'one run each')
+    row('E4 run RTF, hil / ideal', value, '', 'ratio %.2f, %s' % (ratio, cond), 'ratio >= 0.5',
+        ratio >= 0.5 if counted else None)
 
 
 def bench_driver(env, row, quick=False):

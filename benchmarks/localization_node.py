@@ -9,14 +9,14 @@
       simulator renders the camera, the node localizes, the controllers use its poses) against
       ideal mode, one run each; counted only when both runs pass.
 """
-import json
 import math
 import os
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
+
+from runs import ratio_row, scenario_rtf
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.append(os.path.join(HERE, '..', 'catkin_ws', 'src', 'overhead_localization', 'src'))
@@ -114,18 +114,8 @@ def bench_stamp_to_tf(env, row):
 
 
 def bench_e4_camera(row):
-    rtf = {}
-    for loc in ('ideal', 'camera'):
-        out = tempfile.mkdtemp(prefix='fc_bench_e4_%s_' % loc)
-        res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', 'e4_leader_failure',
-                              '--out', out, '--quiet', '--localization', loc], check=False,
-                             stdout=subprocess.DEVNULL)
-        with open(os.path.join(out, 'report.json')) as f:
-            rep = json.load(f)
-        rtf[loc] = (rep['real_time_factor'], res.returncode == 0)
-    (ideal, ok_i), (camera, ok_c) = rtf['ideal'], rtf['camera']
-    counted = ok_i and ok_c
-    row('E4 run RTF, camera / ideal', '%.1fx / %.1fx' % (camera, ideal), '',
-        'ratio %.2f; 1080p 30 Hz rendered and localized%s' % (
-            camera / ideal, '' if counted else '; a run FAILED (ideal passed %s, camera passed '
-            '%s): not counted' % (ok_i, ok_c)), '', None)
+    counted, ratio, value, cond = ratio_row(
+        row, ('camera', 'ideal'), scenario_rtf('e4_leader_failure', '--localization', 'camera'),
+        scenario_rtf('e4_leader_failure', '--localization', 'ideal'),
+        '1080p 30 Hz rendered and localized, one run each')
+    row('E4 run RTF, camera / ideal', value, '', 'ratio %.2f; %s' % (ratio, cond), '', None)
