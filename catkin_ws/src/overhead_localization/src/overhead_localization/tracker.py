@@ -27,11 +27,11 @@ Per frame (``Tracker.process(stamp, gray)``):
    no robot could connect within one scan cycle, is not trusted at all (neither copy): a
    warning names the id, the robot's filter is reset, and the id stays untrusted until a
    complete scan cycle sees it at one place only.
-   A tracked robot whose id no region found (ArucoDetector misses ~2 % of 19 px tags at
-   720p) is looked for at its predicted corners: they are refined like any candidate, and
-   accepted only when the tag's 64 cells read as its id with at most ``max_bit_errors``
+5. Recovery: a tracked robot whose id no region found (ArucoDetector misses ~2 % of 19 px
+   tags at 720p) is looked for at its predicted corners: they are refined like any candidate,
+   and accepted only when the tag's 64 cells read as its id with at most ``max_bit_errors``
    wrong (detect.tag_errors).
-5. Poses by the floor-plane method (pose.Localizer, heading offsets from the roster), then
+6. Poses by the floor-plane method (pose.Localizer, heading offsets from the roster), then
    each robot's PoseFilter; a gated-out measurement is listed with its reason.
 
 Time comes in as the image stamp [s]; stamps going back reset every filter (with a warning).
