@@ -313,6 +313,28 @@ def test_a_tag_missed_in_its_window_is_found_from_its_predicted_corners():
     assert 'robot7' not in res.detected
 
 
+def test_tags_on_band_borders_are_found_in_the_first_scan_cycle():
+    """Tags centred on each border between two scan bands, at 45 deg (the widest box): every
+    one is found within the first cycle, since neighbouring bands overlap by a whole tag."""
+    tr = Tracker(CAM720, [RobotTag('r%d' % i, i) for i in range(3)], TAG_SIZE, TAG_HEIGHT)
+    step = int(math.ceil(CAM720.height / tr.params.scan_bands))
+    borders = [k * step for k in range(1, tr.params.scan_bands)]
+    xy = CAM720.backproject([[300.0 + 300 * i, v] for i, v in enumerate(borders)], TAG_HEIGHT)
+    robots = [view(i, x, y, math.pi / 4) for i, (x, y, _) in enumerate(xy)]
+    seen = set()
+    for k in range(tr.params.scan_bands):
+        res = tr.process(k * DT, frame(CAM720, robots, k))
+        seen |= set(res.detected)
+    assert seen == {'r0', 'r1', 'r2'}
+
+
+def test_bad_tracker_parameters_are_value_errors():
+    for bad in (dict(scan_bands=0), dict(full_scan_every=1.5), dict(window_margin=-0.01),
+                dict(max_bit_errors=-1)):
+        with pytest.raises(ValueError, match='TrackerParams'):
+            TrackerParams(**bad)
+
+
 def test_stamps_going_back_reset_with_a_warning():
     tr = tracker(scan_bands=1)
     robots = [view(0, 0.0, 0.0, 0.0)]
