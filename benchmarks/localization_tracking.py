@@ -11,20 +11,20 @@ Extra rows: one roster robot is never in view (scan cycles back to back), and sc
 (each full-frame scan in one frame). "found" is the share of (frame, robot) pairs measured
 in the frame, after the first scan cycle.
 
-Full-frame rows (--full-frames): TagDetector.detect + Localizer on whole frames, 4 tags, per
-corner refinement (OpenCV defaults).
+(Full-frame rows per corner refinement: benchmarks/localization.py.)
 
 Times: CPU (time.thread_time of the tracking thread) and wall (time.perf_counter) per frame;
 rendering is not timed. A loaded machine inflates both (the load average is printed): compare
 the rows of one run.
 
-  python benchmarks/localization.py [--frames N] [--full-frames]
+  python benchmarks/localization_tracking.py [--frames N]
+
+benchmarks/run.py's table gets the default rows through tracked_rows.
 """
 import argparse
 import math
 import os
 import sys
-import time
 
 # One core: OpenBLAS's worker threads (numpy's small matrix products in the renderer and the
 # camera model) would otherwise spin on the second core and count in this process's CPU time.
@@ -37,8 +37,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'catkin_ws',
                                 'src', 'overhead_localization', 'src'))
 from overhead_localization.camera import Intrinsics, PinholeCamera  # noqa: E402
-from overhead_localization.detect import TagDetector  # noqa: E402
-from overhead_localization.pose import Localizer, RobotTag  # noqa: E402
+from overhead_localization.pose import RobotTag  # noqa: E402
 from overhead_localization.render import RobotView, render  # noqa: E402
 from overhead_localization.tracker import Tracker, TrackerParams  # noqa: E402
 
@@ -96,31 +95,6 @@ def bench_tracked(size, n_tags, frames, absent=0, **params):
             scans / frames)
 
 
-def bench_full_frames(width, height, f, refinement, frames):
-    cam = camera(width, height, f)
-    rng = np.random.default_rng(0)
-    half = cam.backproject([[60, 60]], 0.05)[0, :2]
-    det = TagDetector(refinement)
-    loc = Localizer(cam, [RobotTag('r%d' % i, i) for i in IDS], 0.04, 0.05)
-    imgs = []
-    for k in range(frames):
-        # one robot per quadrant, so that no two overlap
-        robots = [RobotView(i, sx * rng.uniform(0.1, 1.0) * -half[0],
-                            sy * rng.uniform(0.1, 1.0) * half[1],
-                            rng.uniform(-math.pi, math.pi), 0.05)
-                  for i, (sx, sy) in zip(IDS, ((1, 1), (-1, 1), (-1, -1), (1, -1)))]
-        imgs.append(render(cam, robots, blur_sigma=0.5, noise_sigma=2.5, seed=k))
-    loc.locate(det.detect(imgs[0]))                      # warm up
-    cpu, wall, found = [], [], 0
-    for img in imgs:
-        t0, c0 = time.perf_counter(), time.thread_time()
-        poses, _ = loc.locate(det.detect(img))
-        cpu.append(time.thread_time() - c0)
-        wall.append(time.perf_counter() - t0)
-        found += len(poses)
-    return 1e3 * np.median(cpu), 1e3 * np.median(wall), found / frames
-
-
 GOAL_MEDIAN = {4: 8.0, 16: 15.0}     # [ms] per frame, the issue's goals (p99 60 ms for all)
 GOAL_P99 = 60.0
 
@@ -144,7 +118,6 @@ def tracked_rows(row, frames=300):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--frames', type=int, default=300, help='tracked frames per row')
-    ap.add_argument('--full-frames', action='store_true', help='also the full-frame rows')
     args = ap.parse_args()
     cv2.setNumThreads(1)
     print('opencv %s, 1 thread, load average %s' % (cv2.__version__,
@@ -164,14 +137,6 @@ def main():
             ('%dx%d' % size[:2], n, name) + r))
         sys.stdout.flush()
     print('load average after: %s' % ' '.join('%.1f' % x for x in os.getloadavg()))
-    if args.full_frames:
-        print('\nfull frames, 4 tags, %d frames (median ms)' % 20)
-        print('%-10s %-8s %10s %10s %8s' % ('image', 'refine', 'cpu ms', 'wall ms', 'found'))
-        for (w, h, f) in SIZES:
-            for refinement in ('none', 'subpix', 'contour', 'lines'):
-                cpu, wall, found = bench_full_frames(w, h, f, refinement, 20)
-                print('%-10s %-8s %10.1f %10.1f %8.2f' % ('%dx%d' % (w, h), refinement, cpu,
-                                                          wall, found))
 
 
 if __name__ == '__main__':
