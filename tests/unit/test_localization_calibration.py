@@ -61,7 +61,10 @@ def render_references(cam, refs, seed=0):
 
 
 def rotation_error_deg(Ra, Rb):
-    return math.degrees(math.acos(min(1.0, (np.trace(Ra.T @ Rb) - 1.0) / 2.0)))
+    """The angle of Ra^T Rb [deg], from its rotation vector (acos of the trace cannot resolve
+    angles below about 1e-6 deg in float64)."""
+    rvec, _ = cv2.Rodrigues(Ra.T @ Rb)
+    return math.degrees(float(np.linalg.norm(rvec)))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -115,13 +115,21 @@ class _Patches:
         # np.minimum/maximum: np.clip with broadcast bounds is several times slower here
         p = np.minimum(np.maximum(pts + self.shift.reshape(shape), self.top.reshape(shape)),
                        self.bottom.reshape(shape)).astype(np.float32)
-        flat = p.reshape(1, -1, 2)
+        flat = p.reshape(-1, 2)
+        # cv2.remap takes maps of fewer than 2^15 columns and rows: the points as rows of
+        # REMAP_COLUMNS (a frame with many tags has more points than one row may hold)
+        n = len(flat)
+        rows = -(-n // REMAP_COLUMNS)
+        grid = np.zeros((rows * REMAP_COLUMNS, 2), np.float32)
+        grid[:n] = flat
+        grid = grid.reshape(rows, REMAP_COLUMNS, 2)
         cv2 = _cv2()
-        out = cv2.remap(self.image, flat[..., 0], flat[..., 1], interpolation=cv2.INTER_LINEAR,
+        out = cv2.remap(self.image, grid[..., 0], grid[..., 1], interpolation=cv2.INTER_LINEAR,
                         borderMode=cv2.BORDER_REPLICATE)
-        return out.reshape(pts.shape[:-1]).astype(float)
+        return out.reshape(-1)[:n].reshape(pts.shape[:-1]).astype(float)
 
 
+REMAP_COLUMNS = 4096  # points per row of a remap map (cv2.remap: < 32767 per side)
 PATCH_MARGIN = 8     # [px] around a quad's box: the profiles' reach plus the corners' moves
 _SPACES = {}
 
