@@ -12,7 +12,6 @@
 import math
 import os
 import statistics
-import subprocess
 import sys
 import time
 
@@ -55,8 +54,8 @@ def bench_stamp_to_tf(env, row):
         'robots': {'robot%d' % i: {'tag_id': i} for i in range(ROBOTS)},
         'tag_size': 0.04, 'tag_height': 0.05,
         'camera_pose': {'position': [0.0, 0.0, 2.0], 'tilt_deg': [0.0, 0.0], 'yaw_deg': 0.0}})
-    node = subprocess.Popen(['rosrun', 'overhead_localization', 'overhead_localization'],
-                            env=env.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # its own process group, stopped as a whole (rosrun's child outlives a terminated rosrun)
+    node = env.start(['rosrun', 'overhead_localization', 'overhead_localization'], 'loc_bench')
     arrived, processing = {}, []
     from overhead_localization.msg import LocalizedFrame
 
@@ -69,8 +68,9 @@ def bench_stamp_to_tf(env, row):
             if t.child_frame_id == 'robot0/base_link':
                 arrived.setdefault(t.header.stamp.to_nsec(), now)
     info = rospy.Publisher('/overhead_camera/camera_info', CameraInfo, queue_size=1, latch=True)
-    pub = rospy.Publisher('/overhead_camera/image_raw', Image, queue_size=1)
-    sub = rospy.Subscriber('/tf', TFMessage, on_tf, queue_size=100)
+    # synchronous, as a camera driver's (roscpp) publisher: no hand-off to a writer thread
+    pub = rospy.Publisher('/overhead_camera/image_raw', Image, queue_size=None)
+    sub = rospy.Subscriber('/tf', TFMessage, on_tf, queue_size=100, tcp_nodelay=True)
     frames_sub = rospy.Subscriber('/overhead_localization/frames', LocalizedFrame, on_frame,
                                   queue_size=100)
     m = CameraInfo(width=1920, height=1080, distortion_model='plumb_bob', D=[0.0] * 5,
@@ -78,7 +78,7 @@ def bench_stamp_to_tf(env, row):
     info.publish(m)
     deadline = time.monotonic() + 30
     while pub.get_num_connections() == 0 or sub.get_num_connections() == 0:
-        if time.monotonic() > deadline or node.poll() is not None:
+        if time.monotonic() > deadline or not node.alive():
             break
         time.sleep(0.05)
     sent = []
@@ -96,8 +96,7 @@ def bench_stamp_to_tf(env, row):
     time.sleep(1.0)
     sub.unregister()
     frames_sub.unregister()
-    node.terminate()
-    node.wait(10)
+    node.stop()
     lat = [(arrived[s] - s * 1e-9) * 1e3 for s in sent if s in arrived]
     if len(lat) < 10:
         row('localization: image stamp -> TF', 'failed', 'ms', 'only %d of %d images gave a TF'
