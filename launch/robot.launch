@@ -36,6 +36,7 @@
       <param name="formations" value="$(arg formations)"/>
       <param name="formation" value="$(arg formation)"/>
       <param name="static_roles" value="$(arg static_roles)"/>
+      <param name="localization" value="$(arg localization)" type="str"/>
       <!-- [s wall] wait for a tick's inputs still owed (README "Tick order"); with the
            simulator only: a real team's time does not stop while we wait -->
       <param name="input_wait" value="$(eval 0.5 if str(sim).lower() != 'false' else 0.0)"/>

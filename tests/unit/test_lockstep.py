@@ -1,5 +1,5 @@
 """formation_sim.lockstep: when the simulator may advance time (~sync, ~wait_for_team)."""
-from formation_sim.lockstep import HEARD_SLACK, Lockstep, TeamWait
+from formation_sim.lockstep import Lockstep, TeamWait
 
 
 def poses(ls, t, robots=('a', 'b')):
@@ -63,7 +63,7 @@ def test_each_wait_has_its_own_deadline():
     assert ls.waiting(100.0) and ls.waiting(100.9)   # a new second from the new wait's start
 
 
-def test_role_manager_must_have_heard_the_active_robots_up_to_the_poses_time():
+def test_role_manager_must_have_heard_each_robot_up_to_its_pose_stamp():
     ls = team('a', 'b')
     assert not ls.manager_behind()            # no report yet: no role manager to wait for
     ls.on_heard(['a', 'b'], [0.0, 0.0])
@@ -71,12 +71,43 @@ def test_role_manager_must_have_heard_the_active_robots_up_to_the_poses_time():
     ls.on_command('a')
     ls.on_command('b')
     assert ls.manager_behind() and ls.blocked()
-    ls.on_heard(['a', 'b'], [0.2 - HEARD_SLACK, 0.1])
+    ls.on_heard(['a', 'b'], [0.2, 0.1])
     assert ls.manager_behind()                # b heard up to 0.10 only
-    ls.on_heard(['a', 'b'], [0.15, 0.2 - HEARD_SLACK])
+    ls.on_heard(['a', 'b'], [0.2, 0.19])
+    assert ls.manager_behind()                # no slack: the heartbeat of this very tick
+    ls.on_heard(['a', 'b'], [0.2, 0.2 - 1e-9])   # (stamps through float64 and back)
     assert not ls.manager_behind() and not ls.blocked()
     ls.on_heard(['a'], [0.2])                 # b missing from the report: behind
     assert ls.manager_behind()
+
+
+def test_a_robot_sent_no_pose_owes_no_heartbeat():
+    ls = team('a', 'b')
+    ls.on_heard(['a', 'b'], [0.0, 0.0])
+    ls.on_poses('a', 0.2)                     # b's localization dropped: no pose of 0.2
+    ls.on_command('a')
+    ls.on_heard(['a', 'b'], [0.2, 0.0])
+    assert not ls.blocked()
+
+
+def test_with_ticks_the_role_manager_must_have_decided_at_the_tick():
+    """README "Tick order": once the role manager reports ticks, time waits until it decided
+    the roles at the tick just released; its epoch goes out with the next tick."""
+    ls = team('a')
+    assert ls.on_tick(0.1) == -1              # no report: act on the newest table
+    ls.on_heard(['a'], [0.1], tick=-1.0, epoch=1)   # not following ticks (yet)
+    assert not ls.blocked()
+    ls.on_heard(['a'], [0.1], tick=0.1, epoch=1)
+    ls.on_poses('a', 0.2)
+    assert ls.on_tick(0.2) == 1
+    ls.on_command('a')
+    ls.on_heard(['a'], [0.2], tick=0.1, epoch=1)
+    assert ls.manager_behind()                # heartbeats read, the tick not decided
+    ls.on_heard(['a'], [0.2], tick=0.2, epoch=2)
+    assert not ls.blocked()
+    assert ls.on_tick(0.3) == 2
+    ls.on_heard(['a'], [0.2], tick=0.3, epoch=0)   # a restarted manager: the epoch stays
+    assert ls.on_tick(0.4) == 2
 
 
 def test_a_role_manager_that_does_not_catch_up_is_given_up_until_its_next_report():

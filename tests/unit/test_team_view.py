@@ -52,6 +52,29 @@ def test_the_same_epoch_again_replaces_the_table():
     assert v.role_epoch() == (2, 5)
 
 
+def test_with_ticks_a_table_comes_into_force_at_the_tick_that_carries_its_epoch():
+    """README "Tick order": a table the role manager published during tick k (epoch 5) is taken
+    up at tick k + 1, whose /team/poses carries epoch 5, whenever it arrived."""
+    v = view()
+    v.on_roles(table(4, ['robot0', 'robot1', 'robot2', 'robot3']))
+    assert v.act_on(4) == (2, 2)
+    assert v.on_roles(table(5, ['robot1', 'robot2', 'robot3', ''])) == (2, 2)   # early: held
+    assert v.role_epoch() == (2, 4)
+    assert v.owed(1.0, 0.9, 0.8, others=False, epoch=5) == []      # it is here already
+    assert v.act_on(5) == (2, 1) and v.role_epoch() == (1, 5)
+    assert v.act_on(-1) == (1, 1)             # no role manager heard: the newest
+
+
+def test_with_ticks_a_tick_is_owed_the_table_of_its_epoch():
+    v = view()
+    v.on_roles(table(4, ['robot0', 'robot1', 'robot2', 'robot3']))
+    assert v.owed(1.0, 0.9, 0.8, others=False, epoch=5) == ['roles']
+    assert v.owed(1.0, 0.9, 0.8, others=False, epoch=4) == []
+    assert v.owed(1.0, None, None, others=False, epoch=5) == ['roles']   # also at the first
+    assert v.act_on(5) == (2, 2)              # (given up waiting: the newest up to 5)
+    assert v.role_epoch() == (2, 4)
+
+
 def test_takes_role_table_messages_too():
     msg = SimpleNamespace(epoch=2, slots=['robot2', 'robot0', '', ''], standby=[])
     v = view()

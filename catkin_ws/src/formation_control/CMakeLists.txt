@@ -11,6 +11,7 @@ add_message_files(FILES
   LeaderState.msg
   ControllerState.msg
   Heard.msg
+  TeamPoses.msg
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 

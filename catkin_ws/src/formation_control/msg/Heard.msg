@@ -5,3 +5,7 @@
 std_msgs/Header header
 string[] robots
 float64[] stamps
+# [s] the newest tick (/team/poses stamp) the role manager has decided the roles at, and the
+# epoch of its newest table then (README "Tick order"); -1 / 0 before either.
+float64 tick
+int32 epoch

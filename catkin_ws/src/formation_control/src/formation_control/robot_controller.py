@@ -86,13 +86,18 @@ class RobotController:
 
     # -- inputs ---------------------------------------------------------------------------
     def on_roles(self, table):
-        """A role table (ignored when its epoch is older than the current one); returns notes
-        as in Tick: the role change, if any."""
+        """A role table (ignored when its epoch is older than the newest one); returns notes
+        as in Tick: the role change, if any (with ticks, at the tick that takes it up)."""
         with self.lock:
             change = self.view.on_roles(table)
+            self.lock.notify_all()
+        return self._role_note(change, self.view.role_epoch()[1])
+
+    @staticmethod
+    def _role_note(change, epoch):
         if change is None or change[0] == change[1]:
             return []
-        return [(False, 'role %d -> %d (epoch %d)' % (change[0], change[1], table.epoch))]
+        return [(False, 'role %d -> %d (epoch %d)' % (change[0], change[1], epoch))]
 
     def on_leader_state(self, robot, t, state):
         with self.lock:
@@ -104,16 +109,30 @@ class RobotController:
             self.view.on_pose(robot, x, y, t)
             self.lock.notify_all()
 
-    def wait_for_inputs(self, t, timeout):
+    def wait_for_inputs(self, t, timeout, others=True, epoch=-1):
         """Before the tick of the pose stamped t, in lockstep: wait up to ``timeout`` [s wall]
         for what the tick is owed (``TeamView.owed``: in lockstep each is on its way once time
-        moved on; the leader sends its state before its command). Returns what never came
-        (a failed sender; the tick goes on without it), [] when all did."""
+        moved on; the leader sends its state before its command, the role manager its table
+        before the report that releases the tick). Returns what never came (a failed sender;
+        the tick goes on without it), [] when all did."""
         def owed():
-            return self.view.owed(t, self.stamps[1], self.stamps[0])
+            return self.view.owed(t, self.stamps[1], self.stamps[0], others, epoch)
         with self.lock:
             self.lock.wait_for(lambda: not owed(), timeout)
             return owed()
+
+    def on_tick(self, t, pose, others, epoch):
+        """One tick of /team/poses: our pose (x, y, theta) stamped t, the others' as
+        (robot, x, y, stamp), the role epoch to act on (-1: the newest table). As
+        ``on_pose``, the role change noted first."""
+        with self.lock:
+            for robot, x, y, stamp in others:
+                self.view.on_pose(robot, x, y, stamp)
+            change = self.view.act_on(epoch)
+        tick = self.on_pose(t, pose)
+        if tick is not None:
+            tick.notes[:0] = self._role_note(change, tick.epoch)
+        return tick
 
     def on_driver_status(self, now, level, message=''):
         with self.lock:

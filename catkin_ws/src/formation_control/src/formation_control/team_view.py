@@ -6,8 +6,11 @@ leader states from ``/team/leader_state``, the other robots' poses) and reads ba
 
 * Role and epoch: from the newest role table (``slots``: robot per role, index = rank,
   0 = leader, "" = vacant). Epochs increase monotonically, so a table with an older epoch than
-  the current one is stale (a late delivery) and is ignored; one with the same epoch replaces
-  it (a latched table delivered again). Before any table, no role (-1: hold still), or with
+  the newest one is stale (a late delivery) and is ignored; one with the same epoch replaces
+  it (a latched table delivered again). With ticks (``act_on``: the simulator's ``/team/poses``
+  carries the epoch the role manager had reached when it released the tick) the table in
+  force is the newest one up to that epoch: one that arrives early (the role manager decided
+  during this tick) waits for the next tick, so every robot takes it up at the same tick. Before any table, no role (-1: hold still), or with
   ``static_roles`` (no role manager) the join order: the scenario's i-th robot takes role i
   while i < n_roles.
 * Leader state: only the current leader's counts, i.e. ``slots[0]`` of the newest table, or the
@@ -62,18 +65,31 @@ class TeamView:
         self.static_obstacles = [Obstacle('obstacle%d' % k, x, y, r)
                                  for k, (x, y, r) in enumerate(static_obstacles)]
         self.static_roles = bool(static_roles)
-        self.table = None       # the newest role table (anything with epoch, slots, standby)
+        self.table = None       # the role table in force (anything with epoch, slots, standby)
+        self.held = []          # the tables received, by epoch, the newest last
+        self.cap = None         # act on tables up to this epoch (act_on); None: the newest
         self.leader = {}        # robot -> deque of (t, posture.LeaderState) it sent
         self.others = {}        # robot -> deque of (t, x, y), its poses
 
     # -- inputs ---------------------------------------------------------------------------
     def on_roles(self, table):
-        """Take a role table. Returns (old role, new role), or None when the table is older
-        than the current one and therefore ignored."""
-        if self.table is not None and table.epoch < self.table.epoch:
+        """Take a role table. Returns (old role, new role) of the table in force, or None when
+        the table is older than the newest one and therefore ignored."""
+        if self.held and table.epoch < self.held[-1].epoch:
             return None
+        self.held = [t for t in self.held if t.epoch < table.epoch][-HISTORY:] + [table]
+        return self._in_force()
+
+    def act_on(self, epoch):
+        """At a tick: act on the newest table up to ``epoch`` (-1: the newest of all).
+        Returns (old role, new role)."""
+        self.cap = None if epoch < 0 else int(epoch)
+        return self._in_force()
+
+    def _in_force(self):
         old = self.role_epoch()[0]
-        self.table = table
+        fit = [t for t in self.held if self.cap is None or t.epoch <= self.cap]
+        self.table = fit[-1] if fit else None
         return old, self.role_epoch()[0]
 
     def on_leader_state(self, robot, t, state):
@@ -114,15 +130,20 @@ class TeamView:
         found = _newest(self.leader.get(self.leader_robot(), ()), before)
         return (found[1], found[0]) if found else (None, None)
 
-    def owed(self, t, previous, earlier):
+    def owed(self, t, previous, earlier, others=True, epoch=-1):
         """What a tick at pose stamp t [s] still lacks, given our two previous pose stamps
         ``previous`` and ``earlier`` (None before them): the current leader's state of the
-        previous tick when we follow and it sent one of the tick before ('leader'), and each
-        other robot's pose of this tick when it sent one of the previous ('robot3'). A list."""
+        previous tick when we follow and it sent one of the tick before ('leader'), with
+        ``others`` each other robot's pose of this tick when it sent one of the previous
+        ('robot3'; a tick of /team/poses brings them all), and the role table of ``epoch``
+        when we have none so new ('roles'). A list."""
+        owed = ['roles'] if epoch >= 0 and not (self.held and
+                                                self.held[-1].epoch >= epoch) else []
         if previous is None:
-            return []
-        owed = [r for r, poses in self.others.items()
-                if previous <= max(p[0] for p in poses) < t]
+            return owed
+        if others:
+            owed += [r for r, poses in self.others.items()
+                     if previous <= max(p[0] for p in poses) < t]
         if self.role_epoch()[0] >= 1 and earlier is not None:
             stamps = [e[0] for e in self.leader.get(self.leader_robot(), ())]
             if stamps and earlier <= max(stamps) < previous:

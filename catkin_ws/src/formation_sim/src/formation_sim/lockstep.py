@@ -3,7 +3,11 @@
 ``Lockstep`` (the simulator's ``~sync``): after poses at simulated time t go out, time waits
 until every active robot (one that has sent a command) has answered with a command, and the
 role manager's ``/team/role_manager/heard`` report (robot -> newest heartbeat stamp it
-processed) covers the active robots up to t - HEARD_SLACK. A robot that has not answered
+processed) covers each robot sent a pose up to that pose's stamp (a controller sends its
+heartbeat before its command, README "Tick order"). With the ticks of ``/team/poses``
+(``on_tick``) it also waits for the role manager to have decided the roles at the tick, once
+that manager reports ticks at all; the newest epoch it reported (``epoch``) goes out with the
+next tick. A robot that has not answered
 ``timeout`` wall seconds after the start of a wait is given up (no longer waited for until it
 sends a command again) only when it is gone: with an ``alive`` test (the node: whether the
 robot's command connection is still open), a stalled controller (a loaded computer, SIGSTOP)
@@ -28,7 +32,7 @@ The callers serialise the calls (the simulator holds its lock).
 """
 import math
 
-HEARD_SLACK = 0.08   # [s] heartbeats are at least 20 Hz: 0.05 s apart, plus polling
+TICK_EPS = 1e-6     # [s] stamps compared across float64 messages
 MANAGER = '/team/role_manager'   # the name ``alive`` is asked about for the role manager
 LOCALIZER = '/overhead_localization'   # ... and for the localization (camera mode)
 
@@ -43,7 +47,10 @@ class Lockstep:
         self.awaiting = set()    # robots whose answer to the last poses is outstanding
         self.heard = {}          # robot -> newest heartbeat stamp the role manager processed
         self.manager_synced = False   # a report has come since the last give-up
-        self.heard_due = None    # the role manager must have heard the active robots up to this
+        self.heard_due = {}      # robot -> the role manager must have heard it up to this stamp
+        self.manager_tick = -1.0  # [s] the newest tick the role manager decided the roles at
+        self.tick_due = None     # [s] ... and the one it must have decided at (on_tick)
+        self.epoch = -1          # the newest epoch it reported (-1: no report yet)
         self._deadline = None    # [s wall] of the wait in progress
         self._gone = []          # robots given up during the wait in progress
         self._manager_gone = False
@@ -56,7 +63,7 @@ class Lockstep:
 
     def on_poses(self, robot, stamp, connected=False):
         """A pose of ``robot`` taken at simulated time ``stamp`` [s] goes out: an active robot
-        owes an answer, and the role manager its heartbeats up to stamp - HEARD_SLACK.
+        owes an answer, and the role manager its heartbeat of that stamp.
         ``connected``: the robot's controller is linked (its commands reach the simulator), so
         it is active from its first pose on: otherwise time would run unchecked between the
         start and its first answer, and a controller slow to answer (a loaded computer) would
@@ -65,7 +72,14 @@ class Lockstep:
             self.active.add(robot)
         if self.enabled and robot in self.active:
             self.awaiting.add(robot)
-            self.heard_due = stamp - HEARD_SLACK
+            self.heard_due[robot] = stamp
+
+    def on_tick(self, t):
+        """The tick ``t`` [s] goes out (``/team/poses``): the role manager decides at it.
+        Returns the epoch to send with it (``epoch``)."""
+        if self.enabled:
+            self.tick_due = t
+        return self.epoch
 
     def on_frame(self, stamp, robots, connected):
         """An image taken at ``stamp`` [s] goes out (camera mode): its report is owed, and each
@@ -83,18 +97,28 @@ class Lockstep:
         if self.frame_due is not None and stamp >= self.frame_due - 1e-9:
             self.frame_due = None
             self.awaiting.intersection_update(seen)
+            for robot in set(self.heard_due) - set(seen):   # no pose, no heartbeat owed
+                del self.heard_due[robot]
 
-    def on_heard(self, robots, stamps):
-        """A role manager report: robots[k]'s newest processed heartbeat is stamps[k] [s]."""
+    def on_heard(self, robots, stamps, tick=-1.0, epoch=-1):
+        """A role manager report: robots[k]'s newest processed heartbeat is stamps[k] [s]; it
+        decided the roles at tick ``tick`` [s] (-1: it does not follow ticks), where its newest
+        epoch was ``epoch``."""
         self.heard = dict(zip(robots, stamps))
+        self.manager_tick = tick
+        self.epoch = max(self.epoch, epoch)
         self.manager_synced = True
 
     def manager_behind(self):
-        """Whether the role manager has not yet heard an active robot up to the due time."""
-        due = self.heard_due
-        if due is None or not self.manager_synced:
+        """Whether the role manager has not yet heard an active robot up to the stamp of its
+        last pose, or (once it follows ticks) not decided at the last tick."""
+        if not self.manager_synced:
             return False
-        return any(self.heard.get(r, -math.inf) < due for r in self.active)
+        if (self.tick_due is not None and self.manager_tick >= 0.0
+                and self.manager_tick < self.tick_due - TICK_EPS):
+            return True
+        return any(self.heard.get(r, -math.inf) < self.heard_due[r] - TICK_EPS
+                   for r in self.active if r in self.heard_due)
 
     def blocked(self):
         """Whether time must wait: answers or a localization report outstanding, or the role

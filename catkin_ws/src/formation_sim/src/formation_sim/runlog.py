@@ -58,9 +58,19 @@ def _track(rows):
     return Track(*np.array(sorted(rows), dtype=float).reshape(-1, 6).T)
 
 
+TEAM_TOPICS = ('/team/roles', '/sim/contacts', '/sim/stats', '/team/heartbeat', SCENARIO_TOPIC)
+ROBOT_TOPICS = ('ground_truth', 'pose', 'controller/state')
+
+
+def run_topic(topic):
+    """Whether ``run_from_messages`` reads ``topic``: the bag's other topics (/tf, /rosout,
+    cmd_vel, ...) are not deserialised, which was half of the report's time."""
+    return topic in TEAM_TOPICS or topic.strip('/').split('/', 1)[-1] in ROBOT_TOPICS
+
+
 def load_run(bag_path, robots):
     """The ``Run`` of the bag at ``bag_path`` (``bagio.read_messages``) for ``robots``."""
-    return run_from_messages(read_messages(bag_path), robots)
+    return run_from_messages(read_messages(bag_path, run_topic), robots)
 
 
 def run_from_messages(messages, robots):

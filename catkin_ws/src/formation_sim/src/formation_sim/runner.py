@@ -144,14 +144,18 @@ class Runner:
         """Whether our /team/heartbeat subscription still has a link from the node at ``uri``."""
         return uri is not None and uri in {c.endpoint_id for c in self.beat_sub.impl.connections}
 
-    def acting(self, robot):
-        """Whether robot is in the newest role table and its heartbeat acts on that epoch."""
+    def acting(self, robot, joined=False):
+        """Whether robot is in the newest role table and its heartbeat acts on that epoch.
+        A robot ``joined`` while time is held, with the ticks of /team/poses (ideal
+        localization), takes the table up at the next tick (README "Tick order"): then being
+        in it is enough."""
         t = self.roles
         if t is None or robot not in list(t.slots) + list(t.standby):
             return False
         with self.lock:
             beat = self.beats.get(robot)
-        return beat is not None and beat[1].epoch == t.epoch
+        ticks = (self.localization or self.scn.localization or 'ideal') == 'ideal'
+        return beat is not None and (beat[1].epoch == t.epoch or joined and ticks)
 
     @staticmethod
     def links(node):
@@ -165,11 +169,13 @@ class Runner:
 
     def robot_connected(self, robot):
         """Whether robot's controller has live links (not just registrations): heartbeats to
-        the recorder, commands to the simulator, its pose in."""
+        the recorder, commands to the simulator, its pose in (the ticks of /team/poses in
+        ideal localization)."""
         links = self.links('/%s/controller' % robot)
         return ({('o', '/team/heartbeat', '/recorder'),
                  ('o', '/%s/mobile_base/cmd_vel' % robot, '/sim')} <= links
-                and any(d == 'i' and t == '/%s/pose' % robot for d, t, _ in links))
+                and any(d == 'i' and t in ('/%s/pose' % robot, '/team/poses')
+                        for d, t, _ in links))
 
     def manager_connected(self):
         """Whether the simulator's lockstep hears the role manager (/team/role_manager/heard)."""
@@ -334,7 +340,7 @@ class Runner:
                       'the new %s to register' % driver)
             self.wait_driver_linked(e.target, node_uri(driver))
         try:
-            self.wait(lambda: self.acting(e.target), JOIN_WAIT,
+            self.wait(lambda: self.acting(e.target, joined=True), JOIN_WAIT,
                       'the role manager to take %s back' % e.target)
         except RuntimeError as err:       # the checks judge it (the team is still up)
             self.check_alive()

@@ -11,6 +11,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image
 from tf2_msgs.msg import TFMessage
 
+from formation_control.msg import TeamPoses
 from formation_sim.msg import Contact, SimStats
 
 GT_COVARIANCE = [1e-9 if i % 7 == 0 else 0.0 for i in range(36)]   # exact: ground truth
@@ -66,6 +67,17 @@ def pose_msgs(samples):
         tr.transform.rotation = m.pose.orientation
         tf.transforms.append(tr)
     return poses, tf
+
+
+def team_poses_msg(t, samples, epoch):
+    """The tick at simulated time ``t`` [s] as one formation_control/TeamPoses: the measured
+    poses released then (pose_sensor.PoseSample, each stamped when measured) and the role
+    epoch the controllers act on (-1: the newest table)."""
+    m = TeamPoses(robots=[s.robot for s in samples], stamps=[s.stamp for s in samples],
+                  x=[s.x for s in samples], y=[s.y for s in samples],
+                  theta=[s.theta for s in samples], epoch=int(epoch))
+    m.header.stamp, m.header.frame_id = stamp(t), 'world'
+    return m
 
 
 def driver_status_msgs(names):

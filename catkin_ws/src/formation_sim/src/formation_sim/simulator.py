@@ -35,6 +35,8 @@ class Tick:
     ground_truth: bool = False     # ground truth is due
     driver_status: bool = False    # the driver status is due
     poses: List[PoseSample] = field(default_factory=list)        # measurements released now
+    team: bool = False             # a tick of /team/poses (ideal localization: poses due now)
+    epoch: int = -1                # ... and the role epoch that goes with it (lockstep.on_tick)
     frame: Optional[list] = None   # camera mode, an image is due: [(robot index, x, y, theta)]
     clock: bool = True             # /clock is due (then pace)
 
@@ -80,10 +82,10 @@ class Simulator:
         with self.lock:
             self.lockstep.on_localized(stamp, robots)
 
-    def heard(self, robots, stamps):
-        """A role manager report: robots[k]'s newest processed heartbeat is stamps[k] [s]."""
+    def heard(self, robots, stamps, tick=-1.0, epoch=-1):
+        """A role manager report (``Lockstep.on_heard``)."""
         with self.lock:
-            self.lockstep.on_heard(robots, stamps)
+            self.lockstep.on_heard(robots, stamps, tick, epoch)
 
     def team_beat(self, robot):
         """A heartbeat of ``robot`` (the team wait)."""
@@ -180,11 +182,13 @@ class Simulator:
                               if not t < self.sensor.dropped_until[name]]
                 self.lockstep.on_frame(t, self.cfg.robots, lambda r: self.alive is not None
                                        and self.alive(r))
-        if tick.poses:
+        tick.team = self.cfg.ideal and (sample or bool(tick.poses))
+        if tick.team:
             with self.lock:   # noted before the poses go out, so an answer cannot come first
                 for s in tick.poses:
                     self.lockstep.on_poses(s.robot, s.stamp,
                                            self.alive is not None and self.alive(s.robot))
+                tick.epoch = self.lockstep.on_tick(t)
         return tick
 
     def delay(self, t, wall):
