@@ -21,6 +21,7 @@ from formation_sim.world import ContactEvent
 
 DRIVER_STATUS_PERIOD = 0.1   # [s] of simulated time, well within the controllers' 0.5 s timeout
 HELD_STATUS_PERIOD = 0.2     # [s wall] the driver status while time is held
+WAKE = 0.005                 # [s wall] lockstep rechecks timeouts and links at least this often
 
 
 @dataclass
@@ -57,6 +58,7 @@ class Simulator:
         self.pacer = Pacer(cfg.speedup)
         self.rtf = RealTimeFactor()
         self.lock = threading.Lock()
+        self.answered = threading.Condition(self.lock)   # notified by every answer and report
         self.paused, self.pause_at = cfg.start_paused, None
         self.team_wait = None
         if cfg.wait_for_team > 0 and not self.paused:
@@ -75,17 +77,20 @@ class Simulator:
         with self.lock:
             if answer:
                 self.lockstep.on_command(robot)
+                self.answered.notify_all()
             return self.world.set_command(robot, v, w)
 
     def localized(self, stamp, robots):
         """The localization's report on the image of ``stamp`` [s]: poses of ``robots`` went out."""
         with self.lock:
             self.lockstep.on_localized(stamp, robots)
+            self.answered.notify_all()
 
     def heard(self, robots, stamps, tick=-1.0, epoch=-1):
         """A role manager report (``Lockstep.on_heard``)."""
         with self.lock:
             self.lockstep.on_heard(robots, stamps, tick, epoch)
+            self.answered.notify_all()
 
     def team_beat(self, robot):
         """A heartbeat of ``robot`` (the team wait)."""
@@ -125,17 +130,22 @@ class Simulator:
             return self.sensor.dropped_until[robot]
 
     # -- lockstep -----------------------------------------------------------------------
-    def wait_for_answers(self, clock, sleep, stop, poll=0.0002):
+    def wait_for_answers(self, clock, sleep=None, stop=lambda: False, poll=0.0002):
         """Hold until the answers to the last poses and the role manager's report are in, or
         ``cfg.sync_timeout`` passed on ``clock()`` [s wall] and who is late is gone (``alive``),
-        or ``stop()``; polls every ``poll`` s with ``sleep``. Returns (robots no longer waited
-        for, whether the role manager is no longer waited for)."""
-        while not stop():
-            with self.lock:
-                if not self.lockstep.waiting(clock(), self.alive):
-                    break
-            sleep(poll)
+        or ``stop()``. Waits on the inputs (each answer and report wakes it, WAKE s at most),
+        or with ``sleep`` polls every ``poll`` s. Returns (robots no longer waited for,
+        whether the role manager is no longer waited for)."""
         with self.lock:
+            while not stop() and self.lockstep.waiting(clock(), self.alive):
+                if sleep is None:
+                    self.answered.wait(WAKE)
+                else:
+                    self.lock.release()
+                    try:
+                        sleep(poll)
+                    finally:
+                        self.lock.acquire()
             return self.lockstep.end_wait()
 
     def blocked(self):
