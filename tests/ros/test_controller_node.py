@@ -64,7 +64,8 @@ def health_is(beats, health, reason=None):
 def controller(ros):
     assert not rospy.get_param('/use_sim_time', False)
     p = ros.start(['rosrun', 'formation_control', 'controller', '__ns:=/' + ROBOT,
-                   '_scenario:=s4_nominal', '_robot:=' + ROBOT], 'controller')
+                   '_scenario:=s4_nominal', '_robot:=' + ROBOT,
+                   '_localization:=camera'], 'controller')   # (the pose topics)
     beats = Recorder('/team/heartbeat', Heartbeat)
     cmds = Recorder('/%s/mobile_base/cmd_vel' % ROBOT, Twist)
     feed = Feeder()

@@ -3,7 +3,9 @@ at each tick does not depend on the order in which that tick's inputs reach it. 
 robot1 of s4_nominal (a follower) its pose and the leader's state in an adversarial order
 (its pose of tick k before the leader's state of tick k-1, which it must wait for), and checks
 every command against the ROS-free RobotController fed the same messages in the order of the
-protocol. Wall-clock time (no simulator); the stamps are the instants of publication."""
+protocol. Wall-clock time (no simulator); the stamps are the instants of publication. The pose
+topics (localization camera); the ticks of /team/poses bring every pose at once, and the same
+wait covers the leader's state (and the role table, tests/unit/test_team_view.py)."""
 import math
 import time
 
@@ -33,7 +35,8 @@ def leader_at(k):
 
 def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ros):
     node = ros.start(['rosrun', 'formation_control', 'controller', '__ns:=/' + ROBOT,
-                      '_scenario:=s4_nominal', '_robot:=' + ROBOT, '_input_wait:=2.0'],
+                      '_scenario:=s4_nominal', '_robot:=' + ROBOT, '_input_wait:=2.0',
+                      '_localization:=camera'],
                      'controller_tick_order')
     pose_pub = rospy.Publisher('/%s/pose' % ROBOT, PoseStamped, queue_size=10)
     ls_pub = rospy.Publisher('/team/leader_state', LeaderState, queue_size=10)
