@@ -35,8 +35,10 @@ demo: $(STAMP)
 scenarios: $(STAMP)
 	$(RUN) python scripts/all_scenarios.py out/scenarios
 
-# 30 minutes of simulated time with random failures and recoveries every 20-60 s (seeded).
+# The suite's soak tests (600 s seeded, --soak), then 30 minutes of simulated time with random
+# failures and recoveries every 20-60 s (seeded).
 soak: $(STAMP)
+	$(RUN) python -m pytest tests/ros/test_scenarios.py --soak -m soak $(PYTEST_ARGS)
 	mkdir -p out/soak
 	$(RUN) rosrun formation_sim make_soak --seed $(SEED) --duration 1800 --out out/soak/soak.yaml \
 	  && rosrun formation_sim run_scenario out/soak/soak.yaml --out out/soak

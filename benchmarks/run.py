@@ -13,6 +13,8 @@ Rows:
   Ctrl-C: wall time from SIGINT to roslaunch's exit, team.launch robots:=6 (roslaunch escalates
       to SIGTERM after 15 s; tests/ros/test_shutdown.py checks the stop is clean);
   S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible);
+  team sizes: the same for 4, 8 and 16 robots (a generated wedge, 60 s), and the cost per robot
+      per simulated second against 4 robots (``--team``: these rows alone);
   S4 failure cases (thesis section 4.3): detection latency (last heartbeat of the killed robot
       to the first role table without it) and re-formation time (every follower within 5 cm of
       its slot for 5 s) per event, both in simulated time, from each case's report.json.
@@ -42,6 +44,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', 'tests'))
 from harness import RosEnv  # noqa: E402
 from driver import bench_driver  # noqa: E402
+from runs import scenario_rtf, team_scenario  # noqa: E402
 from localization_node import bench_e4_camera, bench_stamp_to_tf  # noqa: E402
 
 ROWS = []
@@ -307,6 +310,27 @@ def bench_s4():
         '>= 20x', rep['real_time_factor'] >= 20.0 if passed else None)
 
 
+TEAM_GOALS = {4: 20.0, 8: 10.0, 16: 5.0}   # issue 10: real-time factor of the whole team
+
+
+def bench_team_sizes():
+    """The whole team (simulator, controllers, role manager, recorder) through the runner for
+    4, 8 and 16 robots (a wedge on a circle, 60 s simulated, as fast as possible): real-time
+    factor against the goals, and the wall cost per robot per simulated second against 4
+    robots (linear growth of the whole: a ratio of at most 1)."""
+    cost = {}
+    for n, goal in TEAM_GOALS.items():
+        rtf, passed = scenario_rtf(team_scenario(n))
+        cost[n] = 1.0 / (rtf * n)
+        row('team of %d robots RTF' % n, '%.1fx' % rtf, '', 'runner, 60 s simulated, wedge; '
+            'speedup 0%s' % ('' if passed else '; run FAILED: not counted'), '>= %gx' % goal,
+            rtf >= goal if passed else None)
+        if n > 4:
+            row('cost per robot-second, %d vs 4 robots' % n, '%.2f' % (cost[n] / cost[4]), 'x',
+                '%.2f / %.2f ms wall per robot per simulated s' % (1e3 * cost[n], 1e3 * cost[4]),
+                '<= 1 (linear)', cost[n] / cost[4] <= 1.0)
+
+
 S4_CASES = ['s4_leader_failure', 's4_fail_role1', 's4_fail_role2', 's4_fail_role3',
             's4_fail_2_1_0']
 
@@ -374,6 +398,10 @@ def main():
             if '--quick' not in sys.argv:
                 bench_e4_camera(row)
             return
+        if '--team' in sys.argv:             # the team-size rows alone
+            bench_s4()
+            bench_team_sizes()
+            return
         bench_pure()
         bench_bags()
         if '--driver' in sys.argv:          # the driver's rows alone
@@ -383,6 +411,7 @@ def main():
         bench_ros()
         if '--quick' not in sys.argv:
             bench_s4()
+            bench_team_sizes()
             bench_s4_failures()
             bench_e4_camera(row)
     finally:

@@ -101,14 +101,22 @@ def roles_in_bag(path):
                 for _, m, _ in bag.read_messages(['/team/roles'])]
 
 
-def test_s4_leader_failure_and_recovery(ros_env, tmp_path):
+@pytest.fixture(scope='module')
+def s4_leader_failure(ros_env, tmp_path_factory):
+    """One run of s4_leader_failure on the idle machine, shared by the S4 test and the
+    reproduction test: (runner result, output folder)."""
+    out = tmp_path_factory.mktemp('s4_leader_failure')
+    return run_scenario(ros_env, 's4_leader_failure', out), out
+
+
+def test_s4_leader_failure_and_recovery(s4_leader_failure):
     """Thesis S4: the leader killed at t = 259 s is replaced by role 1 within 0.3 s, which then
     drives onto the reference; the failed leader comes back at 400 s as a new robot on role 3
     and the team re-forms with it; nobody comes closer than 2 Rr + 2 cm."""
-    res = run_scenario(ros_env, 's4_leader_failure', tmp_path)
+    res, out = s4_leader_failure
     assert res.returncode == 0, res.stdout + res.stderr
-    rep = report(tmp_path)
-    tables = roles_in_bag(tmp_path / 'run.bag')
+    rep = report(out)
+    tables = roles_in_bag(out / 'run.bag')
     seq = [slots for _, _, slots, _ in tables]
     assert seq == [['robot0', 'robot1', 'robot2', 'robot3'],
                    ['robot1', 'robot2', 'robot3', ''],
@@ -140,26 +148,22 @@ def figures(out):
             rep['min_inter_robot_distance_m'])
 
 
-@pytest.mark.xfail(reason='falls short (issue 10): the robots take up a new role table at the '
-                   'tick it happens to reach them, so runs still differ after a failure (idle: '
-                   're-formed 9.93 s with robot2 a moment without a role; 2 CPU burners: 10.53 s); '
-                   'the table must become part of the tick protocol', strict=False)
-def test_s4_leader_failure_reproduces_on_a_loaded_machine(ros_env, tmp_path):
+def test_s4_leader_failure_reproduces_on_a_loaded_machine(ros_env, tmp_path, s4_leader_failure):
     """The tick order (README "Tick order"): s4_leader_failure on the idle machine and with two
     CPU burners running gives the same verdicts, role tables and detection latencies,
     re-formation times within 0.1 s and the minimum distance within 1 mm."""
-    runs = []
-    for load in (0, 2):
-        out = tmp_path / ('load%d' % load)
-        burners = burn_cpus(load)
-        try:
-            res = run_scenario(ros_env, 's4_leader_failure', out)
-        finally:
-            for b in burners:
-                b.kill()
-                b.wait()
-        assert res.returncode == 0, res.stdout + res.stderr
-        runs.append(figures(out))
+    res, idle = s4_leader_failure
+    assert res.returncode == 0, res.stdout + res.stderr
+    runs = [figures(idle)]
+    burners = burn_cpus(2)
+    try:
+        res = run_scenario(ros_env, 's4_leader_failure', tmp_path)
+    finally:
+        for b in burners:
+            b.kill()
+            b.wait()
+    assert res.returncode == 0, res.stdout + res.stderr
+    runs.append(figures(tmp_path))
     (checks0, tables0, detect0, reform0, dmin0), (checks1, tables1, detect1, reform1, dmin1) = runs
     # the verdicts and what they are about; their measured figures are compared below (the
     # join time is not: the runner takes the relaunched robot back in wall-clock steps)
@@ -323,6 +327,7 @@ def seeded_soak(ros_env, tmp_path_factory):
     return res, report(out)
 
 
+@pytest.mark.soak
 def test_seeded_soak_detects_every_failure_takes_every_robot_back_and_stays_safe(seeded_soak):
     """Each event of the soak on its own: every kill detected within 0.3 s, every relaunched
     robot on a role or standby within 1 s, every event followed by a re-formed team; no contact,
@@ -347,6 +352,7 @@ def test_seeded_soak_detects_every_failure_takes_every_robot_back_and_stays_safe
 @pytest.mark.xfail(reason='falls short (issue 14, re-formation): a robot relaunched 7.3 m behind '
                    'its slot re-forms in about 72 s (three runs: 71.80, 71.79, 71.88 s); the '
                    'bound stays 60 s', strict=False)
+@pytest.mark.soak
 def test_seeded_soak_reforms_within_60_s_of_every_event(seeded_soak):
     res, rep = seeded_soak
     late = {k: t for k, t in rep['reformation_time_s'].items() if t is None or t > 60.0}

@@ -87,6 +87,29 @@ def test_an_unhealthy_robot_has_failed_though_it_keeps_sending_heartbeats():
     assert d.alive(10.0625, wall=10.0625) == {'robot0', 'robot1'}
 
 
+def test_at_a_tick_a_heartbeat_of_the_tick_itself_does_not_count():
+    """README "Tick order": the decision at tick t uses the heartbeats stamped before t,
+    whether or not one stamped t has already arrived, so the tick at which an unhealthy robot
+    loses its role does not depend on scheduling."""
+    d = FailureDetector(['a', 'b'], 0.15)
+    for t in (0.9, 0.933):
+        d.heartbeat('a', t, 0, 1, OK, 0.0)
+        d.heartbeat('b', t, 1, 1, OK, 0.0)
+    d.heartbeat('b', 0.967, 1, 1, NO_POSE, 0.0)       # of the tick 0.967, arrived early
+    assert d.alive(0.967, 0.0, before=0.967) == {'a', 'b'}
+    assert d.alive(0.967, 0.0) == {'a'}               # (the clock's poll: every beat counts)
+    d.heartbeat('a', 0.967, 0, 1, OK, 0.0)
+    assert d.alive(1.0, 0.0, before=1.0) == {'a'}     # at the next tick it counts
+    m = RoleManager(2, ['a', 'b'], failure_timeout=0.15)
+    m.detector.heartbeat('a', 0.0, -1, 0, OK, 0.0)
+    m.detector.heartbeat('b', 0.0, -1, 0, OK, 0.0)
+    m.start(0.0)
+    m.detector.heartbeat('b', 0.033, 1, 1, NO_POSE, 0.0)
+    m.detector.heartbeat('a', 0.033, 0, 1, OK, 0.0)
+    assert m.update(0.033, 0.0, tick=True) == []
+    assert [list(t.slots) for t, _ in m.update(0.067, 0.0, tick=True)] == [['a', '']]
+
+
 def test_reading_heartbeats_late_does_not_fail_everybody():
     d = detector()
     beat(d, 'robot0', 10.0)

@@ -24,6 +24,7 @@ OK = 0               # mirrors formation_control/Heartbeat.OK (NO_POSE=1, NO_DRI
 ALL_SILENT = 1.0     # [s] no robot heard for this long: the clock alone counts (see alive)
 HEARD_EVERY = 0.2    # [s of wall time] resend the heard report this often even without change
 ROTATE_SLACK = 1e-9  # [s] float rounding of the clock must not postpone a rotation by a poll
+STAMP_EPS = 1e-6     # [s] a heartbeat stamped at a tick, through float64 messages, is of it
 
 Beat = namedtuple('Beat', 'stamp role epoch health arrived')
 Beat.__doc__ = ('A robot\'s newest heartbeat: stamp [s], role (-1 = none), epoch, health, and '
@@ -47,6 +48,7 @@ class FailureDetector:
         self.timeout = float(failure_timeout)
         self.wall_grace = float(wall_grace)
         self._beats = {}            # robot -> Beat
+        self._before = {}           # robot -> the Beat before it (``beats(before=...)``)
         self._order = []            # robots in the order their first heartbeat arrived
         self._unknown = set()       # robots not in the roster, already reported
         self._lock = threading.Lock()
@@ -69,6 +71,8 @@ class FailureDetector:
                 self._order.append(robot)
             elif float(stamp) < self._beats[robot].stamp:
                 return False
+            elif float(stamp) > self._beats[robot].stamp:
+                self._before[robot] = self._beats[robot]
             self._beats[robot] = Beat(float(stamp), int(role), int(epoch), int(health), wall)
         return False
 
@@ -78,20 +82,31 @@ class FailureDetector:
         with self._lock:
             return list(self._order)
 
-    def beats(self):
-        """robot -> its newest ``Beat`` (a copy)."""
+    def beats(self, before=None):
+        """robot -> its newest ``Beat`` (a copy); with ``before`` [s], its newest stamped
+        before then (a tick's decision: a heartbeat of the tick itself may or may not have
+        arrived, so it does not count; README "Tick order")."""
         with self._lock:
-            return dict(self._beats)
+            if before is None:
+                return dict(self._beats)
+            out = {}
+            for r, b in self._beats.items():
+                if b.stamp >= before - STAMP_EPS:
+                    b = self._before.get(r)
+                if b is not None and b.stamp < before - STAMP_EPS:
+                    out[r] = b
+            return out
 
-    def alive(self, now, wall):
-        """Robots heard within the failure timeout and healthy, at ``now`` [s] and ``wall``.
+    def alive(self, now, wall, before=None):
+        """Robots heard within the failure timeout and healthy, at ``now`` [s] and ``wall``
+        (from their heartbeats stamped before ``before``, when given: ``beats``).
 
         "Now" is the simulated clock, but never more than one timeout past the newest heartbeat
         of any robot: if the role manager falls behind in reading heartbeats (a loaded machine
         running faster than real time), it must not declare everybody failed. When no robot at
         all has been heard for ALL_SILENT seconds, the clock alone counts.
         """
-        beats = self.beats()
+        beats = self.beats(before)
         newest = max((b.stamp for b in beats.values()), default=now)
         if now - newest < ALL_SILENT:
             now = min(now, newest + self.timeout)
@@ -200,14 +215,16 @@ class RoleManager:
         self.rotation.start(now)
         return table, 'start, from %d heartbeats' % len(claims)
 
-    def update(self, now, wall):
+    def update(self, now, wall, tick=False):
         """Follow failures and joins (one table), then rotate if due (another table).
+        ``tick``: ``now`` is a tick (README "Tick order"): only heartbeats stamped before it
+        count.
 
         :returns: list of (table, why) to publish, in order; empty when nothing changed.
         """
         out = []
         old = self.assigner.table
-        alive = self.detector.alive(now, wall)
+        alive = self.detector.alive(now, wall, now if tick else None)
         table = self.assigner.update(alive, joined_order=self.detector.order)
         if table is not old:
             gone = sorted(set(old.robots) - set(table.robots))
