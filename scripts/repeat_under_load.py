@@ -9,9 +9,19 @@ Each burner is a process that keeps a core busy. Exits 0 when every run passed, 
 import argparse
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
+
+
+def slot_check(rep):
+    """The figure of the report's first 'max slot error in [a, b]' check [m], else None."""
+    for c in rep.get('checks', []):
+        m = re.match(r'max slot error in \[[^]]*\]: ([-+.e\d]+) m', c['check'])
+        if m:
+            return float(m.group(1))
+    return None
 
 
 def main(argv=None):
@@ -30,11 +40,11 @@ def main(argv=None):
             code = subprocess.call(['rosrun', 'formation_sim', 'run_scenario', args.scenario,
                                     '--out', out, '--quiet'], stdout=subprocess.DEVNULL)
             rep = json.load(open(os.path.join(out, 'report.json'))) if code in (0, 1) else {}
-            rows.append((k, code, rep.get('slot_error_max_m'), rep.get('slot_error_rms_m'),
-                         rep.get('real_time_factor'), len(rep.get('role_changes', []))))
-            print('run %2d: %s  max slot error %s m  rms %s m  rtf %s  role tables acted on %d'
-                  % (k, {0: 'PASSED', 1: 'FAILED'}.get(code, 'ERROR %d' % code), *rows[-1][2:]),
-                  flush=True)
+            rows.append((k, code, slot_check(rep), rep.get('real_time_factor'),
+                         len(rep.get('role_changes', []))))
+            print('run %2d: %s  max slot error (its check) %s m  rtf %s  role tables acted on '
+                  '%d' % (k, {0: 'PASSED', 1: 'FAILED'}.get(code, 'ERROR %d' % code),
+                          *rows[-1][2:]), flush=True)
     finally:
         for b in burners:
             b.kill()

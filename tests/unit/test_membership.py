@@ -6,7 +6,7 @@ import sys
 import pytest
 
 from formation_control import membership
-from formation_control.membership import (ALL_SILENT, OK, FailureDetector, HeardReport,
+from formation_control.membership import (ALL_SILENT, OK, FailureDetector, HeardReport, Ticks,
                                           RoleManager, RotationSchedule, rotation_period)
 from formation_control.roles import RoleAssigner
 
@@ -100,6 +100,11 @@ def test_at_a_tick_a_heartbeat_of_the_tick_itself_does_not_count():
     assert d.alive(0.967, 0.0) == {'a'}               # (the clock's poll: every beat counts)
     d.heartbeat('a', 0.967, 0, 1, OK, 0.0)
     assert d.alive(1.0, 0.0, before=1.0) == {'a'}     # at the next tick it counts
+    # two beats of the tick (its own, and the heartbeat loop's while time was held, its stamp a
+    # nanosecond off): the robot counts with the beat before them, it is not dropped
+    d.heartbeat('a', 0.999999998, 0, 1, OK, 0.0)
+    d.heartbeat('a', 1.0, 0, 1, OK, 0.0)
+    assert 'a' in d.alive(1.0, 0.0, before=1.0)
     m = RoleManager(2, ['a', 'b'], failure_timeout=0.15)
     m.detector.heartbeat('a', 0.0, -1, 0, OK, 0.0)
     m.detector.heartbeat('b', 0.0, -1, 0, OK, 0.0)
@@ -336,3 +341,21 @@ def test_the_heard_report_is_sent_on_change_and_every_fifth_of_a_second():
     assert h.due([('robot0', 1.05)], wall=100.15)    # a change
     assert not h.due([('robot0', 1.05)], wall=100.3)
     assert h.due([('robot0', 1.05)], wall=100.36)    # 0.21 s without a report
+
+
+def test_ticks_new_ones_decide_and_a_gap_hands_back_to_the_clock():
+    ticks = Ticks(gap=0.25)
+    assert not ticks.following(0.0)
+    assert ticks.on_tick(1.0, 10.0) and ticks.following(10.2)
+    assert not ticks.on_tick(1.0, 10.1)       # (a latched tick delivered again)
+    assert not ticks.following(10.4)          # held: poll the clock
+    assert ticks.on_tick(1.033, 10.5) and (ticks.prev, ticks.tick) == (1.0, 1.033)
+
+
+def test_ticks_the_report_waits_for_every_robot_heard_at_the_previous_tick():
+    ticks = Ticks()
+    assert ticks.complete([('a', 0.0)])       # before any tick: every report
+    ticks.on_tick(1.0, 0.0)
+    ticks.on_tick(1.033, 0.0)
+    assert not ticks.complete([('a', 1.033), ('b', 1.0), ('c', 0.5)])   # b still owes
+    assert ticks.complete([('a', 1.033), ('b', 1.033 - 1e-9), ('c', 0.5)])   # c: silent

@@ -211,3 +211,23 @@ def test_a_tick_waits_for_the_other_robots_poses_of_the_same_tick():
     threading.Timer(0.05, rc.on_other_pose, ('robot2', 6.0, 6.0, 1.05)).start()
     assert rc.wait_for_inputs(1.05, 5.0) == []
     assert {o.name: o.x for o in rc.view.obstacles(upto=1.05)}['robot2'] == 6.0
+
+
+def test_a_tick_of_team_poses_takes_the_others_poses_and_the_table_of_its_epoch():
+    """/team/poses (README "Tick order"): the others' poses come with the tick, and a table
+    that arrived early comes into force only at the tick that carries its epoch; the tick is
+    owed a table it does not have yet."""
+    rc = make('robot1')
+    rc.on_roles(TABLE)
+    tick = rc.on_tick(1.0, (3.0, -1.0, 1.6), [('robot0', 4.0, 0.0, 1.0)], 1)
+    assert (tick.role, tick.epoch) == (1, 1)
+    assert [(o.name, o.x) for o in rc.view.obstacles(upto=1.0) if o.kind == 'robot'] == [
+        ('robot0', 4.0)]
+    assert rc.on_roles(RoleTable(epoch=2, slots=('robot1', 'robot2', 'robot3', ''))) == []
+    assert rc.heartbeat()['epoch'] == 1                   # held until its tick
+    tick = rc.on_tick(1.033, (3.0, -1.0, 1.6), [], 1)
+    assert (tick.role, tick.epoch) == (1, 1)
+    assert rc.wait_for_inputs(1.067, 0.01, others=False, epoch=3) == ['roles']
+    tick = rc.on_tick(1.067, (3.0, -1.0, 1.6), [], 2)
+    assert (tick.role, tick.epoch) == (0, 2)
+    assert tick.notes[0] == (False, 'role 1 -> 0 (epoch 2)')

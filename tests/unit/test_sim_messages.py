@@ -62,3 +62,17 @@ def test_stats_of_a_world():
     m = sm.stats_msg(world, True, 3.0, 0.0)
     assert (m.steps, m.paused, m.real_time_factor, m.robots) == (1, True, 3.0, ['robot0', 'robot1'])
     assert m.sim_time == pytest.approx(0.01)
+
+
+def test_team_poses_carry_each_stamp_as_the_pose_topic_does():
+    """/team/poses: the tick, the robots released then, the epoch; each stamp the Time its
+    <robot>/pose carries, so stamps of one instant compare equal across messages (floats
+    through Time and back moved by a nanosecond: a leader state of the same tick then counted
+    as one before it)."""
+    t = 0.1 * 41
+    m = sm.team_poses_msg(t, [PoseSample(t, 1, 'robot1', 1.0, 2.0, 0.5)], 3)
+    poses, _ = sm.pose_msgs([PoseSample(t, 1, 'robot1', 1.0, 2.0, 0.5)])
+    assert m.robots == ['robot1'] and m.epoch == 3
+    assert m.stamps == [poses[0][1].header.stamp] == [m.header.stamp]
+    assert (m.x, m.y, m.theta) == ([1.0], [2.0], [0.5])
+    assert m.header.frame_id == 'world'

@@ -5,8 +5,9 @@
 # header.stamp: the tick (simulated time the poses were released), frame_id: world.
 std_msgs/Header header
 string[] robots
-# [s] when each pose was measured (before the tick by the sensor's latency)
-float64[] stamps
+# when each pose was measured (before the tick by the sensor's latency): the stamp its
+# <robot>/pose carries, so that stamps of one instant compare equal across messages
+time[] stamps
 float64[] x
 float64[] y
 float64[] theta

@@ -9,14 +9,16 @@ apply, from the robots' heartbeats:
   (simulated time) or when it reports a health other than OK.
 - ``RoleManager``: the start (fresh team, or the rebuild after a role-manager restart), the
   updates of the table from the alive robots, and the rotation schedule (``RotationSchedule``).
+- ``Ticks``: the simulator's ticks, at which the roles are decided in lockstep.
 - ``HeardReport``: when to tell the simulator which heartbeats were read (lockstep).
 
 Pure Python, no rospy: times are plain floats [s], health is a plain int. The caller passes
 wall time in (``wall``, e.g. ``time.monotonic()``), so everything here can be tested without
 a clock. ``/team/role_manager`` is the thin ROS transport around ``RoleManager``.
 """
+import math
 import threading
-from collections import namedtuple
+from collections import deque, namedtuple
 
 from formation_control.roles import RoleAssigner
 
@@ -24,6 +26,8 @@ OK = 0               # mirrors formation_control/Heartbeat.OK (NO_POSE=1, NO_DRI
 ALL_SILENT = 1.0     # [s] no robot heard for this long: the clock alone counts (see alive)
 HEARD_EVERY = 0.2    # [s of wall time] resend the heard report this often even without change
 ROTATE_SLACK = 1e-9  # [s] float rounding of the clock must not postpone a rotation by a poll
+TICK_GAP = 0.25      # [s wall] without a tick: time is held, the role manager polls its clock
+HISTORY = 8          # beats of distinct stamps kept per robot: a tick's window holds a few
 STAMP_EPS = 1e-6     # [s] a heartbeat stamped at a tick, through float64 messages, is of it
 
 Beat = namedtuple('Beat', 'stamp role epoch health arrived')
@@ -48,7 +52,7 @@ class FailureDetector:
         self.timeout = float(failure_timeout)
         self.wall_grace = float(wall_grace)
         self._beats = {}            # robot -> Beat
-        self._before = {}           # robot -> the Beat before it (``beats(before=...)``)
+        self._history = {}          # robot -> its last beats of distinct stamps, oldest first
         self._order = []            # robots in the order their first heartbeat arrived
         self._unknown = set()       # robots not in the roster, already reported
         self._lock = threading.Lock()
@@ -71,9 +75,12 @@ class FailureDetector:
                 self._order.append(robot)
             elif float(stamp) < self._beats[robot].stamp:
                 return False
-            elif float(stamp) > self._beats[robot].stamp:
-                self._before[robot] = self._beats[robot]
-            self._beats[robot] = Beat(float(stamp), int(role), int(epoch), int(health), wall)
+            b = self._beats[robot] = Beat(float(stamp), int(role), int(epoch), int(health), wall)
+            hist = self._history.setdefault(robot, deque(maxlen=HISTORY))
+            if hist and hist[-1].stamp == b.stamp:
+                hist[-1] = b
+            else:
+                hist.append(b)
         return False
 
     @property
@@ -90,10 +97,9 @@ class FailureDetector:
             if before is None:
                 return dict(self._beats)
             out = {}
-            for r, b in self._beats.items():
-                if b.stamp >= before - STAMP_EPS:
-                    b = self._before.get(r)
-                if b is not None and b.stamp < before - STAMP_EPS:
+            for r, hist in self._history.items():
+                b = next((b for b in reversed(hist) if b.stamp < before - STAMP_EPS), None)
+                if b is not None:
                     out[r] = b
             return out
 
@@ -239,6 +245,41 @@ class RoleManager:
         return out
 
 
+class Ticks:
+    """The simulator's ticks (``/team/poses``) as the role manager follows them (README "Tick
+    order"): the newest tick and the one before, and whether ticks decide at all.
+
+    :param gap: [s of wall time] without a tick for longer, simulated time is held (the
+        runner's events) or there are no ticks: the node polls its clock instead.
+    """
+
+    def __init__(self, gap=TICK_GAP):
+        self.gap = float(gap)
+        self.tick = -1.0            # [s] the newest tick decided at (-1: none yet)
+        self.prev = -1.0            # [s] the one before
+        self.wall = -math.inf       # [s wall] when the newest came
+
+    def on_tick(self, t, wall):
+        """A tick stamped ``t`` [s] arrived at ``wall``: True when it is new (decide at it)."""
+        self.wall = wall
+        if t <= self.tick:
+            return False
+        self.tick, self.prev = t, self.tick
+        return True
+
+    def following(self, wall):
+        """Whether ticks decide at ``wall`` [s]: one came less than ``gap`` ago."""
+        return wall - self.wall < self.gap
+
+    def complete(self, heard):
+        """Whether every robot heard at the previous tick has been heard at the newest one
+        (``heard``: FailureDetector.heard): the report the simulator waits for, one per tick
+        rather than one per heartbeat. Always before the first tick."""
+        if self.tick < 0.0:
+            return True
+        return all(t >= self.tick - STAMP_EPS for _, t in heard if t >= self.prev - STAMP_EPS)
+
+
 class HeardReport:
     """When to resend the heard report (the heartbeats read, for the simulator's lockstep):
     on a change, and every HEARD_EVERY seconds of wall time for a late subscriber."""
@@ -257,4 +298,4 @@ class HeardReport:
 
 
 __all__ = ['OK', 'ALL_SILENT', 'Beat', 'FailureDetector', 'RotationSchedule', 'rotation_period',
-           'RoleManager', 'HeardReport']
+           'RoleManager', 'Ticks', 'HeardReport']

@@ -15,11 +15,11 @@ are taken from what the tick itself reported (the role table and the driver's co
   and, for a controller launched again, after the pose before its first tick: it was started
   while simulated time was held there (the runner pauses time around events), after every
   message of that tick had been sent;
-* the role table: the one tick input the protocol does not fix (a controller takes up a new
-  table at whichever tick it reaches it, README "Tick order"), so it is taken from what the
-  tick itself reported: the epoch of the ``controller/state`` stamped t (else of the robot's
-  heartbeat stamped t), whose table (``/team/roles``, latched, every epoch recorded) is fed
-  before the tick;
+* the role table: fixed by the epoch that ``/team/poses`` carried (README "Tick order"),
+  which the bag does not hold (and in camera mode a controller takes up a new table at
+  whichever tick it reaches it), so it is taken from what the tick itself reported: the epoch
+  of the ``controller/state`` stamped t (else of the robot's heartbeat stamped t), whose table
+  (``/team/roles``, latched, every epoch recorded) is fed before the tick;
 * the driver's condition: the node's driver watchdog counts ``driver/status`` by the ROS and
   wall time each message arrived, which no bag holds (rosbag stamps a message with its own
   /clock, which lags in bursts: 0.4 s and more at 5x real time), so the condition each tick
@@ -35,8 +35,11 @@ in bag order, each recorded command must be the replayed command of a later tick
 before it, or an exact zero (the node's stop while not OK, or at shutdown).
 
 Role manager (``replay_role_manager``). Its node polls ``RoleManager`` on every /clock value it
-sees, with the heartbeats received so far; in lockstep (wall grace 0) the simulator lets time
-move on only once the heartbeats of a tick have been read. The replay polls at every multiple
+sees, with the heartbeats received so far (with the ticks of /team/poses it decides at each
+tick instead, from the heartbeats stamped before it: the same tables, some stamped up to a
+tick later, which the bags of bags/, recorded before the ticks, do not show); in lockstep
+(wall grace 0) the simulator lets time move on only once the heartbeats of a tick have been
+read. The replay polls at every multiple
 of the scenario's clock period (``sim.clock_period``, the runner's default 0.02 s) and at
 every heartbeat stamp, with every heartbeat stamped up to then, and compares the sequence of
 tables (epoch, slots, standby, mode) with the recorded ``/team/roles``. The team's start is
@@ -49,7 +52,7 @@ import bisect
 import math
 from collections import defaultdict
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Tuple
 
 from formation_control import health as health_mod
 from formation_control.angles import yaw_from_quaternion

@@ -177,6 +177,13 @@ class Runner:
                 and any(d == 'i' and t in ('/%s/pose' % robot, '/team/poses')
                         for d, t, _ in links))
 
+    def recorder_linked(self):
+        """Whether the recorder has live links from every robot's pose and ground truth: the
+        controllers take the ticks of /team/poses, so their own links no longer imply it."""
+        links = {(d, t) for d, t, _ in self.links('/recorder')}
+        return all(('i', '/%s/%s' % (r, topic)) in links for r in self.scn.robots
+                   for topic in ('pose', 'ground_truth'))
+
     def manager_connected(self):
         """Whether the simulator's lockstep hears the role manager (/team/role_manager/heard)."""
         return any(d == 'i' and t == '/team/role_manager/heard' for d, t, _ in self.links('/sim'))
@@ -237,6 +244,7 @@ class Runner:
         self.wait(lambda: all(self.acting(r) for r in self.scn.robots), 30,
                   'the role manager to assign every robot a role')
         self.wait(self.manager_connected, 30, 'the simulator to connect to the role manager')
+        self.wait(self.recorder_linked, 30, 'the recorder to link to every pose and ground truth')
 
     def play(self):
         """Simulated time up to each event (done while time is paused), then to the end."""

@@ -73,7 +73,9 @@ def team_poses_msg(t, samples, epoch):
     """The tick at simulated time ``t`` [s] as one formation_control/TeamPoses: the measured
     poses released then (pose_sensor.PoseSample, each stamped when measured) and the role
     epoch the controllers act on (-1: the newest table)."""
-    m = TeamPoses(robots=[s.robot for s in samples], stamps=[s.stamp for s in samples],
+    # the stamps as Times, as on the pose topics: a controller compares them with the stamps
+    # of other messages of the same instant (a float through Time and back can move by 1 ns)
+    m = TeamPoses(robots=[s.robot for s in samples], stamps=[stamp(s.stamp) for s in samples],
                   x=[s.x for s in samples], y=[s.y for s in samples],
                   theta=[s.theta for s in samples], epoch=int(epoch))
     m.header.stamp, m.header.frame_id = stamp(t), 'world'
