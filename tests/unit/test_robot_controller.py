@@ -231,3 +231,16 @@ def test_a_tick_of_team_poses_takes_the_others_poses_and_the_table_of_its_epoch(
     tick = rc.on_tick(1.067, (3.0, -1.0, 1.6), [], 2)
     assert (tick.role, tick.epoch) == (0, 2)
     assert tick.notes[0] == (False, 'role 1 -> 0 (epoch 2)')
+
+
+def test_a_tick_without_our_pose_still_brings_the_table_of_its_epoch_into_force():
+    """Localization lost (not in /team/poses): no command, but the role manager's table is
+    taken up at the same tick as by every other robot, so the heartbeats say the robot has
+    lost its role."""
+    rc = make('robot3')
+    rc.on_roles(TABLE)
+    rc.act_on(1)
+    rc.on_roles(RoleTable(epoch=2, slots=('robot0', 'robot1', 'robot2', '')))
+    assert rc.heartbeat()['role'] == 3
+    assert rc.act_on(2) == [(False, 'role 3 -> -1 (epoch 2)')]
+    assert (rc.heartbeat()['role'], rc.heartbeat()['epoch']) == (-1, 2)

@@ -121,6 +121,13 @@ class RobotController:
             self.lock.wait_for(lambda: not owed(), timeout)
             return owed()
 
+    def act_on(self, epoch):
+        """A tick of /team/poses without our pose (localization lost): no command, but the role
+        table of ``epoch`` comes into force as for every robot. Returns notes as in Tick."""
+        with self.lock:
+            change = self.view.act_on(epoch)
+            return self._role_note(change, self.view.role_epoch()[1])
+
     def on_tick(self, t, pose, others, epoch):
         """One tick of /team/poses: our pose (x, y, theta) stamped t, the others' as
         (robot, x, y, stamp), the role epoch to act on (-1: the newest table). As
