@@ -13,6 +13,7 @@ Rows:
   Ctrl-C: wall time from SIGINT to roslaunch's exit, team.launch robots:=6 (roslaunch escalates
       to SIGTERM after 15 s; tests/ros/test_shutdown.py checks the stop is clean);
   S4 run: real-time factor of the whole 4-robot S4 run (run_scenario, as fast as possible);
+  rospy: CPU per message delivery (ping-pong) and the real-time factor it bounds an S4 team to;
   team sizes: the same for 4, 8 and 16 robots (a generated wedge, 60 s), and the cost per robot
       per simulated second against 4 robots (``--team``: these rows alone);
   S4 failure cases (thesis section 4.3): detection latency (last heartbeat of the killed robot
@@ -45,6 +46,7 @@ sys.path.insert(0, os.path.join(HERE, '..', 'tests'))
 from harness import RosEnv  # noqa: E402
 from driver import bench_driver  # noqa: E402
 from runs import scenario_rtf, team_scenario  # noqa: E402
+from rospy_cost import ping_pong  # noqa: E402
 from localization_node import bench_e4_camera, bench_stamp_to_tf  # noqa: E402
 
 ROWS = []
@@ -295,6 +297,29 @@ def bench_ros():
             '< 15, no escalation', bool(took < 15.0 and clean))
         bench_driver(env, row, quick='--quick' in sys.argv)
         bench_stamp_to_tf(env, row)
+        bench_rospy_ceiling(env)
+
+
+# Messages delivered per tick of the S4 team (4 robots, ideal localization, the runner's
+# recorder; README "Speed"): /team/poses to 4 controllers and the role manager (5), each pose,
+# TF and ground truth to the recorder (4 + 1 + 4), /clock at 50 Hz to 7 nodes (10.5), the driver
+# status at 10 Hz to controllers and recorder (2.7), heartbeats to the role manager, recorder
+# and runner (12), the leader state (4), commands to the simulator and recorder (8), the
+# controller states (4), the role manager's report (1.5).
+S4_DELIVERIES_PER_TICK = 57
+TICKS_PER_S = 30
+
+
+def bench_rospy_ceiling(env):
+    """The cost of one rospy delivery (benchmarks/rospy_cost.py) and the real-time factor that
+    bounds an S4 team of rospy nodes on this machine's cores, nothing else computed."""
+    wall, cpu = ping_pong(env.env)
+    row('rospy delivery, small message', '%.0f / %.0f' % (cpu * 1e6, wall * 1e6), 'us',
+        'CPU of both processes / wall per delivery, ping-pong of std_msgs/Header')
+    per_s = S4_DELIVERIES_PER_TICK * TICKS_PER_S * cpu
+    row('rospy ceiling of the S4 team', '%.1fx' % (os.cpu_count() / per_s), '',
+        '%d deliveries per tick x %d ticks/s x %.0f us on %d cores, no computation' % (
+            S4_DELIVERIES_PER_TICK, TICKS_PER_S, cpu * 1e6, os.cpu_count()))
 
 
 def bench_s4():
@@ -399,6 +424,8 @@ def main():
                 bench_e4_camera(row)
             return
         if '--team' in sys.argv:             # the team-size rows alone
+            with bench_master() as env:
+                bench_rospy_ceiling(env)
             bench_s4()
             bench_team_sizes()
             return

@@ -10,9 +10,9 @@ leader states from ``/team/leader_state``, the other robots' poses) and reads ba
   it (a latched table delivered again). With ticks (``act_on``: the simulator's ``/team/poses``
   carries the epoch the role manager had reached when it released the tick) the table in
   force is the newest one up to that epoch: one that arrives early (the role manager decided
-  during this tick) waits for the next tick, so every robot takes it up at the same tick. Before any table, no role (-1: hold still), or with
-  ``static_roles`` (no role manager) the join order: the scenario's i-th robot takes role i
-  while i < n_roles.
+  during this tick) waits for the next tick, so every robot takes it up at the same tick.
+  Before any table, no role (-1: hold still), or with ``static_roles`` (no role manager) the
+  join order: the scenario's i-th robot takes role i while i < n_roles.
 * Leader state: only the current leader's counts, i.e. ``slots[0]`` of the newest table, or the
   join order's first robot before any table (a former leader may still publish for a moment
   after a new table). A robot never follows its own leader state.
