@@ -178,11 +178,15 @@ class Runner:
                         for d, t, _ in links))
 
     def recorder_linked(self):
-        """Whether the recorder has live links from every robot's pose and ground truth: the
-        controllers take the ticks of /team/poses, so their own links no longer imply it."""
-        links = {(d, t) for d, t, _ in self.links('/recorder')}
-        return all(('i', '/%s/%s' % (r, topic)) in links for r in self.scn.robots
-                   for topic in ('pose', 'ground_truth'))
+        """Whether every robot's pose and ground truth reach the recorder: the controllers take
+        the ticks of /team/poses, so their own links no longer imply it. Asked of the
+        publishers (rospy lists a subscriber once its handshake is done; rosbag's own bus info
+        lists a link before, and a bag missed the first poses)."""
+        camera = (self.localization or self.scn.localization) == 'camera'
+        sim = {(d, t, p) for d, t, p in self.links('/sim')}
+        loc = {(d, t, p) for d, t, p in self.links('/overhead_localization')} if camera else sim
+        return all(('o', '/%s/ground_truth' % r, '/recorder') in sim
+                   and ('o', '/%s/pose' % r, '/recorder') in loc for r in self.scn.robots)
 
     def manager_connected(self):
         """Whether the simulator's lockstep hears the role manager (/team/role_manager/heard)."""
