@@ -76,3 +76,28 @@ def test_team_poses_carry_each_stamp_as_the_pose_topic_does():
     assert m.stamps == [poses[0][1].header.stamp] == [m.header.stamp]
     assert (m.x, m.y, m.theta) == ([1.0], [2.0], [0.5])
     assert m.header.frame_id == 'world'
+
+
+def test_truth_batches_gather_a_second_and_flush_when_time_is_held():
+    """/sim/truth: one message per simulated second of ground truth, the rest when time is
+    held; formation_sim.runlog reads the same samples back as the per-robot topics give."""
+    from formation_sim.runlog import run_from_messages
+    b = sm.TruthBatches(['a', 'b'])
+    sent = []
+    for k in range(76):                      # 30 Hz from 0 to 2.5 s
+        t = k / 30.0
+        pose = np.array([[t, 2 * t, 0.1], [-t, 0.0, -0.2]])
+        b.add(t, pose, np.array([[0.1, 0.0], [0.2, -0.3]]))
+        m = b.pop(t, flush=(k == 75))
+        if m is not None:
+            sent.append(m)
+    assert [m.header.stamp.to_sec() for m in sent] == pytest.approx([1.0, 2.0 + 1 / 30.0, 2.5])
+    assert sum(len(m.stamps) for m in sent) == 76 and b.pop(3.0, flush=True) is None
+    m = sent[0]
+    assert m.robots == ['a', 'b'] and len(m.x) == 2 * len(m.stamps)
+    assert (m.x[2], m.y[2], m.x[3], m.v[3], m.w[3]) == pytest.approx((1 / 30.0, 2 / 30.0,
+                                                                       -1 / 30.0, 0.2, -0.3))
+    run = run_from_messages([('/sim/truth', m, 0.0) for m in reversed(sent)], ['a', 'b'])
+    g = run.ground_truth['b']
+    assert len(g.t) == 76 and np.all(np.diff(g.t) > 0)
+    assert g.x == pytest.approx(-g.t) and g.theta == pytest.approx(-0.2)

@@ -8,6 +8,7 @@ catkin_python_setup()
 add_message_files(FILES
   Contact.msg
   SimStats.msg
+  TruthBatch.msg
 )
 add_service_files(FILES
   RobotFault.srv

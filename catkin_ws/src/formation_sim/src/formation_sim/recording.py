@@ -8,9 +8,10 @@ leaves out /tf and /rosout (rviz, logs), which nothing reads back: what the repo
 and the replay tests read (``report``, ``bagcheck``, ``replay``).
 """
 SCENARIO_TOPIC = '/run/scenario'   # std_msgs/String, latched by the runner: the scenario file
+TRUTH_TOPIC = '/sim/truth'        # formation_sim/TruthBatch: the verdicts' ground truth, lossless
 # (/overhead_localization/frames: which robots the camera saw in each image, camera mode)
 RECORDED_MINIMAL = ['/team/roles', '/team/heartbeat', '/team/leader_state', '/sim/contacts',
-                    '/sim/stats', SCENARIO_TOPIC, '/overhead_localization/frames']
+                    '/sim/stats', TRUTH_TOPIC, SCENARIO_TOPIC, '/overhead_localization/frames']
 RECORDED_PER_ROBOT = ['ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state',
                       'driver/status']
 CAMERA_TOPICS = ['/overhead_camera/image_raw', '/overhead_camera/camera_info']

@@ -11,7 +11,7 @@ import numpy as np
 
 from formation_control.angles import yaw_from_quaternion
 from formation_sim.bagio import read_messages, stamp
-from formation_sim.recording import SCENARIO_TOPIC
+from formation_sim.recording import SCENARIO_TOPIC, TRUTH_TOPIC
 
 
 @dataclass
@@ -55,11 +55,25 @@ class Run:
 
 
 def _track(rows):
-    return Track(*np.array(sorted(rows), dtype=float).reshape(-1, 6).T)
+    """A Track of rows (t, x, y, theta, v, w) in any order (a list or an (n, 6) array)."""
+    a = np.array(rows, dtype=float).reshape(-1, 6)
+    return Track(*a[np.argsort(a[:, 0], kind='stable')].T)
 
 
-TEAM_TOPICS = ('/team/roles', '/sim/contacts', '/sim/stats', '/team/heartbeat', SCENARIO_TOPIC)
+TEAM_TOPICS = ('/team/roles', '/sim/contacts', '/sim/stats', '/team/heartbeat', SCENARIO_TOPIC,
+               TRUTH_TOPIC)
 ROBOT_TOPICS = ('ground_truth', 'pose', 'controller/state')
+
+
+def _add_truth(rows, msg):
+    """The samples of a formation_sim/TruthBatch added to ``rows`` {robot: [(n, 6) arrays of
+    t, x, y, theta, v, w]} (robots not in ``rows`` skipped)."""
+    t = np.array([stamp(s) for s in msg.stamps], dtype=float)
+    cols = [np.asarray(c, dtype=float).reshape(len(t), len(msg.robots))
+            for c in (msg.x, msg.y, msg.theta, msg.v, msg.w)]
+    for j, r in enumerate(msg.robots):
+        if r in rows:
+            rows[r].append(np.column_stack([t] + [c[:, j] for c in cols]))
 
 
 def run_topic(topic):
@@ -74,8 +88,11 @@ def load_run(bag_path, robots):
 
 
 def run_from_messages(messages, robots):
-    """The ``Run`` of ``robots`` from (topic, message, bag time [s]) tuples."""
+    """The ``Run`` of ``robots`` from (topic, message, bag time [s]) tuples. Ground truth comes
+    from ``/sim/truth`` where the bag has it (lossless), else from ``<robot>/ground_truth``
+    (bags recorded before it)."""
     gt = {r: [] for r in robots}
+    truth = {r: [] for r in robots}
     poses = {r: [] for r in robots}
     st = {r: [] for r in robots}
     run = Run()
@@ -93,6 +110,8 @@ def run_from_messages(messages, robots):
                                     yaw_from_quaternion(q.x, q.y, q.z, q.w), np.nan, np.nan))
         elif len(parts) == 3 and parts[1:] == ['controller', 'state'] and parts[0] in st:
             st[parts[0]].append(msg)
+        elif topic == TRUTH_TOPIC:
+            _add_truth(truth, msg)
         elif topic == '/team/roles':
             run.roles.append((stamp(msg.header.stamp), msg.epoch, tuple(msg.slots),
                               tuple(msg.standby)))
@@ -106,6 +125,8 @@ def run_from_messages(messages, robots):
                                    msg.health))
         elif topic == SCENARIO_TOPIC:
             run.scenario_text = msg.data
+    if any(truth.values()):
+        gt = {r: np.vstack(truth[r]) if truth[r] else [] for r in robots}
     for r in robots:
         run.ground_truth[r] = _track(gt[r])
         run.poses[r] = _track(poses[r])

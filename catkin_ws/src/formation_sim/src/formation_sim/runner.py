@@ -27,10 +27,10 @@ from std_srvs.srv import Empty
 from formation_control import ros_node
 from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
-from formation_sim.msg import SimStats
+from formation_sim.msg import SimStats, TruthBatch
 from formation_sim.processes import free_port, stop_group
 from formation_sim import recording
-from formation_sim.recording import BAG_COMPRESSION, BAG_TOPICS, SCENARIO_TOPIC
+from formation_sim.recording import BAG_COMPRESSION, BAG_TOPICS, SCENARIO_TOPIC, TRUTH_TOPIC
 from formation_sim.report import Live
 from formation_sim.srv import RobotFault
 
@@ -92,6 +92,7 @@ class Runner:
         self.lock = threading.Lock()
         self.beats = {}            # robot -> last heartbeat (wall time, msg)
         self.stats = None          # newest SimStats
+        self.truth_t = -1.0        # [s] the newest /sim/truth's stamp
         self.roles = None          # newest RoleTable
         self.heard = {}            # robot -> [stamp of its last heartbeat when it was killed]
         self.pause_pub = None
@@ -136,6 +137,9 @@ class Runner:
 
     def on_stats(self, msg):
         self.stats = msg
+
+    def on_truth(self, msg):
+        self.truth_t = msg.header.stamp.to_sec()
 
     def on_roles(self, msg):
         self.roles = msg
@@ -185,8 +189,9 @@ class Runner:
         camera = (self.localization or self.scn.localization) == 'camera'
         sim = {(d, t, p) for d, t, p in self.links('/sim')}
         loc = {(d, t, p) for d, t, p in self.links('/overhead_localization')} if camera else sim
-        return all(('o', '/%s/ground_truth' % r, '/recorder') in sim
-                   and ('o', '/%s/pose' % r, '/recorder') in loc for r in self.scn.robots)
+        return ('o', TRUTH_TOPIC, '/recorder') in sim and all(
+            ('o', '/%s/ground_truth' % r, '/recorder') in sim
+            and ('o', '/%s/pose' % r, '/recorder') in loc for r in self.scn.robots)
 
     def manager_connected(self):
         """Whether the simulator's lockstep hears the role manager (/team/role_manager/heard)."""
@@ -218,6 +223,7 @@ class Runner:
         self.beat_sub = rospy.Subscriber('/team/heartbeat', Heartbeat, self.on_beat,
                                          queue_size=100)
         rospy.Subscriber('/sim/stats', SimStats, self.on_stats, queue_size=10)
+        rospy.Subscriber(TRUTH_TOPIC, TruthBatch, self.on_truth, queue_size=10)
         rospy.Subscriber('/team/roles', RoleTable, self.on_roles, queue_size=10)
         self.pause_pub = rospy.Publisher('/sim/pause_at', Float64, queue_size=1, latch=True)
         # the scenario in the bag itself, so that check_bag needs nothing beside it
@@ -262,6 +268,10 @@ class Runner:
                 self.do_event(event)
 
     def stop(self):
+        # the simulator sends the last ground truth when time is held at the end: once it has
+        # reached us it has reached the recorder, which writes all it received before it stops
+        self.wait(lambda: self.truth_t >= self.scn.duration - 1e-6, 20,
+                  'the last ground truth (/sim/truth) of the run')
         for p in list(self.procs):
             if p.name.startswith('rosbag'):
                 stop_group(p, 30)        # SIGINT: rosbag closes the bag properly

@@ -12,10 +12,11 @@ from sensor_msgs.msg import CameraInfo, Image
 from tf2_msgs.msg import TFMessage
 
 from formation_control.msg import TeamPoses
-from formation_sim.msg import Contact, SimStats
+from formation_sim.msg import Contact, SimStats, TruthBatch
 
 GT_COVARIANCE = [1e-9 if i % 7 == 0 else 0.0 for i in range(36)]   # exact: ground truth
 DRIVER_STATUS_MESSAGE = 'simulated: no driver'
+TRUTH_BATCH_PERIOD = 1.0   # [s] of simulated time per /sim/truth message
 
 
 def stamp(t):
@@ -50,6 +51,32 @@ def fill_ground_truth(msgs, t, pose, applied):
         set_yaw(m.pose.pose.orientation, pose[i, 2])
         m.twist.twist.linear.x, m.twist.twist.angular.z = applied[i, 0], applied[i, 1]
     return msgs
+
+
+class TruthBatches:
+    """The ground truth of ``names`` gathered into formation_sim/TruthBatch messages for
+    /sim/truth: ``add`` every sample, ``pop`` a message once TRUTH_BATCH_PERIOD of simulated
+    time is gathered (or, with ``flush``, whatever is gathered: time is held)."""
+
+    def __init__(self, names, period=TRUTH_BATCH_PERIOD):
+        self.names, self.period = list(names), float(period)
+        self.rows = []
+
+    def add(self, t, pose, applied):
+        """A sample at simulated time ``t``: (N, 3) poses [x, y, theta], (N, 2) applied (v, w)."""
+        self.rows.append((t, [tuple(p[:3]) + tuple(a[:2]) for p, a in zip(pose, applied)]))
+
+    def pop(self, t, flush=False):
+        """The message of the samples gathered, stamped ``t``, if one is due at ``t``, else
+        None."""
+        if not self.rows or not (flush or t - self.rows[0][0] >= self.period - 1e-9):
+            return None
+        m = TruthBatch(robots=self.names, stamps=[stamp(r[0]) for r in self.rows])
+        cols = list(zip(*(s for _, robots in self.rows for s in robots)))
+        m.x, m.y, m.theta, m.v, m.w = (list(c) for c in cols)
+        m.header.stamp, m.header.frame_id = stamp(t), 'world'
+        self.rows = []
+        return m
 
 
 def pose_msgs(samples):
