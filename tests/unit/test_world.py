@@ -134,6 +134,26 @@ def test_profile_file_rejects_bad_gains_naming_file_and_key(tmp_path, gains, mat
         load_profiles(str(p))
 
 
+def test_reverse_distance_comes_from_the_profiles_file(tmp_path):
+    """The distance beyond which a robot must drive forward (``always: {max_reverse}``)."""
+    assert get_profile('epuck2').reverse_distance == 0.1
+    assert get_profile('generic').reverse_distance == 0.5
+    p = tmp_path / 'p.yaml'
+    p.write_text('x: {%s, %s}\ny: {%s, %s, reverse_distance: 0.3}\n' % (GOOD, GAINS, GOOD, GAINS))
+    loaded = load_profiles(str(p))
+    assert loaded['x'].reverse_distance == profiles.REVERSE_DISTANCE     # without the key
+    assert loaded['y'].reverse_distance == 0.3
+
+
+@pytest.mark.parametrize('value', ['0', '-0.1', 'far', '.nan', 'true'])
+def test_profile_file_rejects_a_bad_reverse_distance(tmp_path, value):
+    p = tmp_path / 'bad.yaml'
+    p.write_text('x: {%s, %s, reverse_distance: %s}\n' % (GOOD, GAINS, value))
+    with pytest.raises(ValueError, match='reverse_distance: expected a finite number > 0') as e:
+        load_profiles(str(p))
+    assert str(p) in str(e.value) and "profile 'x'" in str(e.value)
+
+
 @pytest.mark.parametrize('v,w', [(1.0, 2.0), (-0.5, 4.0), (0.0, 10.0), (0.2, 0.1)])
 def test_saturation_keeps_curvature_and_limits_each_wheel(v, w):
     p = get_profile('generic')

@@ -7,6 +7,9 @@
 # min_distance_margin [m]: the profile's distance bound is 2 Rr + this margin, the closest two
 # robots' centres may come in a run (scenario `always: {min_distance: profile}`, and the runner's
 # check of a team that gives no bound of its own). The contact guard keeps 2 Rr + 2 cm.
+# reverse_distance [m]: a robot with a role further than this from its desired posture (slot, or
+# the reference for the leader) turns towards it and drives forward (scenario
+# `always: {max_reverse: S}`: no such robot drives backwards for more than S s).
 epuck2:
   # e-puck.org mechanics page, the e-puck2 firmware (motors.h) and GCtronic's ROS driver.
   radius: 0.035               # body radius [m] (GCtronic driver ROBOT_RADIUS)
@@ -17,6 +20,7 @@ epuck2:
   wheel_clamp_steps: 1100     # the firmware's clamp MOTOR_SPEED_LIMIT [steps/s]
   accel_limit: null           # wheel acceleration limit [m/s^2]; null = none
   min_distance_margin: 0.01   # 2 Rr + 1 cm = 0.08 m (the square's 0.15 m slots leave little)
+  reverse_distance: 0.1       # issue 14 at e-puck2 scale (slots 0.15 m apart)
   # the tag the overhead camera sees when no roster gives one (INTERFACE "Roster, tags and
   # camera"), and the lab's camera (scenario key camera:, formation_control.camera_setup):
   # the issue's render, 1920x1080 at f = 1400 px from 2 m sees 2.7 m x 1.5 m of floor
@@ -38,6 +42,7 @@ generic:
   wheel_limit: 0.30           # wheel speed limit [m/s]
   accel_limit: null
   min_distance_margin: 0.02   # 2 Rr + 2 cm = 0.23 m, what the contact guard keeps
+  reverse_distance: 0.5       # issue 14 at generic scale (S4: a rhombus of side 1 m)
   # the 4 m circles with 1 m slots need about 10 m x 10 m of floor: 16 m up at f = 1400 px
   # (18 m x 10 m), where a 0.3 m tag spans 26 px as the e-puck2's 4 cm tag spans 28 px from 2 m
   tag: {size: 0.3, height: 0.2}

@@ -13,6 +13,11 @@ v_avoid (nominal speed on a limit cycle [m/s]). A scenario's ``controller:`` ove
 [m], the closest two robots' centres may come in any run (a scenario's
 ``always: {min_distance: profile}``, and the runner's check of every team that gives no bound of
 its own). Without the key: the contact guard's own gap (``safety.STOP_GAP``).
+
+``reverse_distance``: a robot with a role further than this [m] from its desired posture (its
+slot, or the reference for the leader) should turn towards it and drive forward: a scenario's
+``always: {max_reverse: S}`` fails a run in which such a robot drives backwards for more than S
+seconds (formation_sim.metrics). Without the key: ``REVERSE_DISTANCE``.
 """
 import math
 from dataclasses import dataclass, field
@@ -25,6 +30,7 @@ from formation_control.paths import PROFILES_FILE
 from formation_control.safety import STOP_GAP
 
 GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid')
+REVERSE_DISTANCE = 0.5   # [m] reverse_distance of a profile without the key (generic scale)
 
 
 @dataclass(frozen=True)
@@ -40,6 +46,7 @@ class RobotProfile:
     steps_per_rev: Optional[int] = None   # stepper robots: motor steps per wheel turn
     gains: Dict[str, float] = field(default_factory=dict, hash=False)  # GAIN_KEYS -> default
     min_distance_margin: float = STOP_GAP   # [m] beyond 2 Rr (min_distance)
+    reverse_distance: float = REVERSE_DISTANCE   # [m] from the desired posture: drive forward
     tag_size: Optional[float] = None     # [m] the overhead camera's tag (black square edge)
     tag_height: Optional[float] = None   # [m] the tag above the floor
     camera: Dict[str, object] = field(default_factory=dict, hash=False)   # camera_setup defaults
@@ -89,7 +96,7 @@ class RobotProfile:
 
 _ALLOWED = {'radius', 'wheel_diameter', 'axle', 'wheel_limit', 'steps_per_rev',
             'wheel_limit_steps', 'wheel_clamp_steps', 'wheel_clamp', 'accel_limit', 'gains',
-            'min_distance_margin', 'tag', 'camera'}
+            'min_distance_margin', 'reverse_distance', 'tag', 'camera'}
 
 
 def _gains(name, g, source):
@@ -112,6 +119,18 @@ def _gains(name, g, source):
     return {k: float(g[k]) for k in GAIN_KEYS}
 
 
+def _metres(name, d, key, default, source, positive):
+    """The profile's length ``key`` [m] (``default`` without it), checked: a finite number,
+    > 0 with ``positive``, else >= 0."""
+    val = d.get(key, default)
+    bound = '> 0' if positive else '>= 0'
+    if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val) \
+            or (val <= 0.0 if positive else val < 0.0):
+        raise ValueError('%s: profile %r: %s: expected a finite number %s [m], got %r'
+                         % (source, name, key, bound, val))
+    return float(val)
+
+
 def _from_dict(name, d, source):
     unknown = set(d) - _ALLOWED
     if unknown:
@@ -121,11 +140,8 @@ def _from_dict(name, d, source):
         raise ValueError('%s: profile %r: missing key gains (the controllers\' defaults: %s)'
                          % (source, name, ', '.join(GAIN_KEYS)))
     gains = _gains(name, d['gains'], source)
-    margin = d.get('min_distance_margin', STOP_GAP)
-    if isinstance(margin, bool) or not isinstance(margin, (int, float)) \
-            or not math.isfinite(margin) or margin < 0.0:
-        raise ValueError('%s: profile %r: min_distance_margin: expected a finite number >= 0 '
-                         '[m], got %r' % (source, name, margin))
+    margin = _metres(name, d, 'min_distance_margin', STOP_GAP, source, positive=False)
+    reverse = _metres(name, d, 'reverse_distance', REVERSE_DISTANCE, source, positive=True)
     tag = d.get('tag')
     if tag is not None and not (isinstance(tag, dict) and set(tag) == {'size', 'height'}):
         raise ValueError('%s: profile %r: tag: expected {size, height} [m], got %r'
@@ -144,7 +160,7 @@ def _from_dict(name, d, source):
                             axle=float(d['axle']), wheel_limit=limit, wheel_clamp=clamp,
                             accel_limit=d.get('accel_limit'),
                             steps_per_rev=int(steps) if steps else None, gains=gains,
-                            min_distance_margin=float(margin),
+                            min_distance_margin=margin, reverse_distance=reverse,
                             tag_size=float(tag['size']) if tag else None,
                             tag_height=float(tag['height']) if tag else None,
                             camera=dict(d.get('camera') or {}))
