@@ -6,7 +6,16 @@
 * min distance: between robot centres, failed robots included;
 * re-formed: every follower within 5 cm (or the expectation's ``tolerance``) of its slot for 5 s;
 * detection latency: from the failed robot's last heartbeat to the first role table without it;
-* joined: a launched robot acts on the role (or the standby) the newest role table gives it.
+* joined: a launched robot acts on the role (or the standby) the newest role table gives it;
+* switches (chattering): per robot, from its controller states while it has a role, the changes
+  between 'avoiding' and 'tracking' and the sign flips of its angular command w through a
+  hysteresis band of +-W, W = ``FLIP_FRACTION`` of the profile's largest angular speed
+  (2 wheel_limit / axle), each per minute of its time with a role; ``max_switches_per_min``
+  holds each of the two to the rate on its own (not their sum);
+* reverse drive: the longest time a robot with a role drives backwards (applied v from its
+  ground truth, else its commanded v) while further than the profile's ``reverse_distance``
+  from its desired posture (its slot, or the reference for the leader); ``always:
+  {max_reverse: S}`` fails a run with one longer than S s.
 
 Roles over time come only from what the role manager and the robots published: the role tables
 (``/team/roles``, by their stamps) and the role each robot reported acting on (its heartbeats
@@ -19,12 +28,17 @@ used for roles.
 Ground truth is interpolated only between samples at most ``GT_GAP`` (or three sample periods,
 if longer) apart: where the bag lost a robot's ground truth for longer, its errors are not
 measured there (NaN, ``Timeline.known`` False) rather than taken from a chord across the gap; a
-window check says how much of its window was recorded and fails below ``MIN_RECORDED``.
+window check says how much of its window was recorded and fails below ``MIN_RECORDED``. The
+switch and reverse checks likewise leave out samples where data are missing (NaN, no controller
+state) and say how much of the robots' time with a role was recorded.
 """
 import math
+from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
+from formation_control.limit_cycle import MODES
 from formation_control.posture import slot_position
 
 STALE = 3.0          # [s] before the first role table: a report older than this gives no role
@@ -34,6 +48,9 @@ REFORM_TOL = 0.05    # [m]
 REFORM_HOLD = 5.0    # [s]
 MIN_RECORDED = 0.5   # a window check needs ground truth of the team over this share of it
 EPS = 1e-6           # [s] stamps are floats of simulated time
+FLIP_FRACTION = 0.1  # w's hysteresis band: +-this share of the profile's largest angular speed
+REVERSE_V = 1e-4     # [m/s] backwards slower than this is standing (e-puck2: a step/s is 1.3e-4)
+TRACKING, AVOIDING = MODES   # the controller-state modes whose changes are switches
 
 
 def gap_bound(dt):
@@ -291,6 +308,136 @@ def join_time(run, robot, t_event):
     return None
 
 
+def flip_threshold(profile):
+    """W [rad/s]: the half-width of w's hysteresis band, ``FLIP_FRACTION`` of the profile's
+    largest angular speed (``RobotProfile.max_w``, 2 wheel_limit / axle)."""
+    return FLIP_FRACTION * profile.max_w
+
+
+def _latched_changes(codes, segment):
+    """How often a latched code changes along a sequence: ``codes`` +1 or -1, or 0 where the
+    sample says nothing (the latch holds); a change counts only between samples of one
+    ``segment``."""
+    keep = codes != 0
+    c, g = codes[keep], segment[keep]
+    return int(np.count_nonzero((c[1:] != c[:-1]) & (g[1:] == g[:-1])))
+
+
+@dataclass
+class Switches:
+    """One robot's chattering in a window: ``mode`` changes between avoiding and tracking,
+    ``w_sign`` flips of its angular command through +-W, over ``minutes`` with a role that its
+    controller states cover."""
+    mode: int = 0
+    w_sign: int = 0
+    minutes: float = 0.0
+
+    def rates(self):
+        """(mode, w_sign) per minute (NaN without time)."""
+        if self.minutes <= 0.0:
+            return float('nan'), float('nan')
+        return self.mode / self.minutes, self.w_sign / self.minutes
+
+
+def switches(states, threshold, after=None, until=None):
+    """``Switches`` of one controller (runlog.States, or None) from its states with a role
+    (role >= 0) in [after, until].
+
+    Modes latch on 'tracking' / 'avoiding' (other modes hold the latch); w latches on +1 above
+    ``threshold`` and -1 below -``threshold`` (inside the band, or NaN, it holds); a change of
+    either latch is one switch. Samples without a role break the sequence: a change across them
+    is not counted. The time is the sum of the intervals between consecutive counted states at
+    most REPORT_GAP apart (a longer gap the bag lost is not time recorded)."""
+    if states is None or not len(states.t):
+        return Switches()
+    t = np.asarray(states.t, dtype=float)
+    m = np.asarray(states.role) >= 0
+    m &= (t >= after - EPS) if after is not None else True
+    m &= (t <= until + EPS) if until is not None else True
+    segment = np.cumsum(~m)[m]
+    mode = np.array([1 if x == TRACKING else -1 if x == AVOIDING else 0
+                     for x in states.mode], dtype=int)[m]
+    w = np.asarray(states.w, dtype=float)[m]
+    with np.errstate(invalid='ignore'):
+        w_code = np.where(w > threshold, 1, np.where(w < -threshold, -1, 0))
+    dt = np.diff(t[m])
+    covered = (segment[1:] == segment[:-1]) & (dt <= REPORT_GAP)
+    return Switches(_latched_changes(mode, segment), _latched_changes(w_code, segment),
+                    float(dt[covered].sum()) / 60.0)
+
+
+def role_minutes(tl, i, mask):
+    """Minutes at the instants ``mask`` of the Timeline at which robot ``i`` held a role."""
+    dt = float(np.median(np.diff(tl.t))) if len(tl.t) > 1 else 0.0
+    return float(np.count_nonzero((tl.role[i] >= 0) & mask)) * dt / 60.0
+
+
+def commanded_speeds(t, states):
+    """(n,) the commanded v [m/s] at the instants ``t``: that of the newest controller state
+    (runlog.States, or None) at most REPORT_GAP old, NaN where there is none."""
+    if states is None or not len(states.t):
+        return np.full(len(t), np.nan)
+    st = np.asarray(states.t, dtype=float)
+    j = np.searchsorted(st, t + EPS, side='right') - 1
+    jc = np.clip(j, 0, None)
+    fresh = (j >= 0) & (t - st[jc] <= REPORT_GAP)
+    return np.where(fresh, np.asarray(states.v, dtype=float)[jc], np.nan)
+
+
+def forward_speeds(tl, run):
+    """(k, n) each robot's forward speed v [m/s] on the Timeline grid: the applied one (its
+    ground truth's twist) where that was recorded, else the commanded one
+    (``commanded_speeds``); NaN where neither was."""
+    v = np.full(tl.x.shape, np.nan)
+    for i, r in enumerate(tl.robots):
+        g = run.ground_truth.get(r)
+        if g is not None and len(g.t) > 1:
+            v[i] = np.where(tl.known[i], np.interp(tl.t, g.t, g.v), np.nan)
+        v[i] = np.where(np.isfinite(v[i]), v[i], commanded_speeds(tl.t, run.states.get(r)))
+    return v
+
+
+def _longest_true_run(flags):
+    """(start index, length) of the longest run of True in ``flags``; (0, 0) without one."""
+    d = np.diff(np.concatenate([[0], np.asarray(flags, dtype=int), [0]]))
+    starts, ends = np.flatnonzero(d == 1), np.flatnonzero(d == -1)
+    if not len(starts):
+        return 0, 0
+    k = int(np.argmax(ends - starts))
+    return int(starts[k]), int(ends[k] - starts[k])
+
+
+@dataclass
+class Reverse:
+    """The longest reverse drive far from the desired posture: ``length`` [s] (0 without one),
+    by ``robot`` from ``t`` [s]; ``recorded``: the share of the robots' instants with a role at
+    which both v and the distance were measured."""
+    length: float
+    robot: Optional[str]
+    t: Optional[float]
+    recorded: float
+
+
+def longest_reverse(tl, v, err, distance):
+    """``Reverse`` of a run: the longest stretch in which a robot with a role drives backwards
+    (``v`` below -REVERSE_V) while its distance to its desired posture ``err`` ((k, n), e.g.
+    ``robot_tracking_errors``) exceeds ``distance``. Instants at which v or the distance was
+    not measured neither lengthen nor break a stretch; an instant without a role, or forward,
+    or near, breaks it. Its length is its instants times the grid's period."""
+    dt = float(np.median(np.diff(tl.t))) if len(tl.t) > 1 else 0.0
+    has_role = tl.role >= 0
+    measured = has_role & np.isfinite(v) & np.isfinite(err)
+    with np.errstate(invalid='ignore'):
+        bad = measured & (v < -REVERSE_V) & (err > distance)
+    best = Reverse(0.0, None, None, float(measured.sum()) / max(1, int(has_role.sum())))
+    for i, r in enumerate(tl.robots):
+        considered = measured[i] | ~has_role[i]
+        start, n = _longest_true_run(bad[i, considered])
+        if n * dt > best.length:
+            best = Reverse(n * dt, r, float(tl.t[considered][start]), best.recorded)
+    return best
+
+
 def targets(x, events, kind):
     """The robots an expectation at ``after`` concerns: its ``robot``, else the targets of the
     ``kind`` events at that time."""
@@ -303,8 +450,69 @@ def _window_text(x):
     return '[%s, %s]' % (x.get('after'), x.get('until'))
 
 
+def _recorded_note(share, what):
+    """The note of a check whose data cover only ``share`` of the robots' time with a role."""
+    return '' if share >= 0.999 else '; %s recorded over %.0f %% of the time with a role' % (
+        what, 100 * share)
+
+
+def _span_text(x):
+    """'in [after, until]' of a window check, its missing ends as start / end."""
+    if x.get('after') is None and x.get('until') is None:
+        return 'over the run'
+    return 'in [%s, %s]' % (x.get('after', 'start'), x.get('until', 'end'))
+
+
+def _needs(name, run, profile):
+    if run is None or profile is None:
+        raise ValueError('evaluate: %s needs the run and the profile' % name)
+
+
+def switches_check(x, tl, run, profile):
+    """(ok, text) of ``{after?, until?, robot?, max_switches_per_min}``: each robot's mode
+    switches and w sign flips (``switches``), each at most the limit per minute of its time
+    with a role in the window, and its controller states over at least MIN_RECORDED of that
+    time (the Timeline's roles)."""
+    _needs('max_switches_per_min', run, profile)
+    limit = x['max_switches_per_min']
+    win = tl.window(x.get('after'), x.get('until'))
+    robots = [x['robot']] if 'robot' in x else tl.robots
+    got = {r: switches(run.states.get(r), flip_threshold(profile), x.get('after'), x.get('until'))
+           for r in robots}
+    got = {r: sw for r, sw in got.items() if sw.minutes > 0.0}
+    with_role = sum(role_minutes(tl, tl.robots.index(r), win) for r in robots)
+    share = min(1.0, sum(sw.minutes for sw in got.values()) / with_role) if with_role else 0.0
+    head = 'switches per minute%s %s' % (' of ' + x['robot'] if 'robot' in x else '',
+                                         _span_text(x))
+    if not got:
+        return False, '%s: no controller state with a role (limit %g/min)' % (head, limit)
+    worst = max(got, key=lambda r: max(got[r].rates()))
+    sw = got[worst]
+    ok = all(max(g.rates()) <= limit for g in got.values()) and share >= MIN_RECORDED
+    return ok, ('%s: %s%s avoiding<->tracking %.2f/min (%d), w sign %.2f/min (%d) in %.2f min '
+                'with a role (limit %g/min each, |w| band %.3g rad/s)%s' % (
+                    head, worst, '' if 'robot' in x else ' (the most)', sw.rates()[0], sw.mode,
+                    sw.rates()[1], sw.w_sign, sw.minutes, limit, flip_threshold(profile),
+                    _recorded_note(share, 'controller states')))
+
+
+def reverse_check(limit, tl, track_err, run, profile):
+    """(ok, text) of ``always: {max_reverse: S}``: no robot with a role drives backwards for
+    more than S s while further than the profile's reverse_distance from its desired posture
+    (``longest_reverse`` on ``forward_speeds`` and ``track_err``), with v and the distance
+    measured over at least MIN_RECORDED of the robots' time with a role."""
+    _needs('max_reverse', run, profile)
+    d = profile.reverse_distance
+    rev = longest_reverse(tl, forward_speeds(tl, run), track_err, d)
+    where = '' if rev.robot is None else ' (%s from t=%.2f)' % (rev.robot, rev.t)
+    return (rev.length <= limit and rev.recorded >= MIN_RECORDED,
+            'longest reverse drive further than %g m from the desired posture: %.2f s%s '
+            '(limit %g s)%s' % (d, rev.length, where, limit,
+                                _recorded_note(rev.recorded, 'speed and distance')))
+
+
 def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contacts, run=None,
-             events=(), heard=None):
+             events=(), heard=None, profile=None):
     """Check the scenario's ``expect`` entries; returns a list of (ok, text).
 
     ``min_distance``: the run's smallest centre distance between two robots [m];
@@ -357,6 +565,8 @@ def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contact
                                     robot, x['after'], 'never' if d is None else
                                     '%.3f s after its last heartbeat' % d,
                                     x['detected_within'])))
+        if 'max_switches_per_min' in x:
+            results.append(switches_check(x, tl, run, profile))
         if 'joined_within' in x:
             for robot in targets(x, events, 'launch'):
                 j = None if run is None else join_time(run, robot, x['after'])
@@ -377,4 +587,6 @@ def evaluate(expect, tl, slot_err, track_err, min_distance, clearance, n_contact
         if 'max_contacts' in a:
             results.append((n_contacts <= a['max_contacts'], 'contacts %d (limit %d)'
                             % (n_contacts, a['max_contacts'])))
+        if 'max_reverse' in a:
+            results.append(reverse_check(a['max_reverse'], tl, track_err, run, profile))
     return results
