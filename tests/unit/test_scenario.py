@@ -56,6 +56,24 @@ def test_default_initial_poses_are_on_the_slots():
      ['expect[0].tolerance', '> 0']),
     ({'expect': [{'always': {'min_distance': 'generic'}}]},
      ['expect[0].always.min_distance', 'min_distance: profile', '0.23 m']),
+    ({'expect': [{'after': 300, 'max_switches_per_min': -1}]},
+     ['expect[0].max_switches_per_min', 'must be >= 0', 'got -1', 'max_switches_per_min: 2']),
+    ({'expect': [{'max_switches_per_min': 'often'}]},
+     ['expect[0].max_switches_per_min', "expected a number of switches per minute, got 'often'"]),
+    ({'expect': [{'max_switches_per_min': True}]},
+     ['expect[0].max_switches_per_min', 'expected a number', 'got True']),
+    ({'expect': [{'robot': 'robot7', 'max_switches_per_min': 2}]},
+     ['expect[0].robot', "unknown robot 'robot7'", 'robot0']),
+    ({'expect': [{'after': 300, 'until': 'end', 'max_switches_per_min': 2}]},
+     ['expect[0].until', 'expected a number']),
+    ({'expect': [{'always': {'max_reverse': -2}}]},
+     ['expect[0].always.max_reverse', 'must be >= 0 seconds', 'reverse_distance (0.5 m for '
+      'generic)', 'always: {max_reverse: 2}']),
+    ({'expect': [{'always': {'max_reverse': '2 s'}}]},
+     ['expect[0].always.max_reverse', "expected a number of seconds, got '2 s'"]),
+    ({'expect': [{'always': {'max_reversing': 2}}]},
+     ['expect[0].always.max_reversing', 'unknown key', 'max_reverse']),
+    ({'expect': [{'after': 300}]}, ['expect[0]', 'nothing to check', 'max_switches_per_min']),
 ])
 def test_bad_scenarios_name_the_key_and_the_fix(tmp_path, change, words):
     data = dict(GOOD, **change)
@@ -82,6 +100,21 @@ def test_failure_checks_and_the_profiles_distance_bound():
     e = sc.parse(dict(GOOD, profile='epuck2', formation={'slots': [{'l': 0.15, 'phi_deg': 180}]},
                       expect=[{'always': {'min_distance': 'profile'}}]))
     assert e.expect[0]['always']['min_distance'] == pytest.approx(0.08)         # 2 Rr + 1 cm
+
+
+def test_chattering_and_reverse_checks_parse():
+    s = sc.parse(dict(GOOD, expect=[{'after': 300, 'until': 480, 'max_switches_per_min': 2},
+                                    {'robot': 'robot1', 'max_switches_per_min': 0},
+                                    {'always': {'max_reverse': 2, 'min_distance': 'profile'}}]))
+    assert s.expect == [{'after': 300, 'until': 480, 'max_switches_per_min': 2.0},
+                        {'robot': 'robot1', 'max_switches_per_min': 0.0},
+                        {'always': {'max_reverse': 2.0, 'min_distance': pytest.approx(0.23)}}]
+    e = sc.parse(dict(GOOD, profile='epuck2', formation={'slots': [{'l': 0.15, 'phi_deg': 180}]},
+                      expect=[{'always': {'max_reverse': 0}}]), source='e.yaml')
+    assert e.expect == [{'always': {'max_reverse': 0.0}}]
+    with pytest.raises(sc.ScenarioError, match=r'reverse_distance \(0.1 m for epuck2\)'):
+        sc.parse(dict(GOOD, profile='epuck2', formation={'slots': [{'l': 0.15, 'phi_deg': 180}]},
+                      expect=[{'always': {'max_reverse': -1}}]))
 
 
 def test_unknown_scenario_name_lists_the_packaged_ones():

@@ -6,7 +6,8 @@ Lengths m, times s of simulated time, angles deg where the key ends in ``_deg``.
 Keys beyond the interface's own (documented in README "Scenario files"): ``description``,
 ``controller`` (gains), ``sim`` (simulator options), ``role_manager``, ``seed``, ``camera``
 (the overhead camera, formation_control.camera_setup); in ``expect``,
-``joined_within`` and ``always: {min_distance: profile}`` (docs/INTERFACE.md).
+``joined_within``, ``max_switches_per_min``, ``always: {min_distance: profile}`` and
+``always: {max_reverse}`` (docs/INTERFACE.md; checked by formation_sim.metrics).
 """
 import math
 import os
@@ -32,8 +33,10 @@ ROLE_MANAGER_KEYS = {'failure_timeout'}
 EVENT_KINDS = {'kill', 'launch', 'kill_node', 'freeze', 'drop_localization', 'cut_link'}
 EXPECT_KEYS = {'t', 'roles', 'after', 'until', 'max_slot_error', 'max_tracking_error',
                'robot', 'always', 'reformed_within', 'tolerance', 'detected_within',
-               'joined_within'}
-ALWAYS_KEYS = {'min_distance', 'min_obstacle_clearance', 'max_contacts'}
+               'joined_within', 'max_switches_per_min'}
+ALWAYS_KEYS = {'min_distance', 'min_obstacle_clearance', 'max_contacts', 'max_reverse'}
+CHECK_KEYS = ('roles', 'always', 'max_slot_error', 'max_tracking_error', 'reformed_within',
+              'detected_within', 'joined_within', 'max_switches_per_min')   # an entry needs one
 SLOT_MARGIN = 0.05   # [m] slots must be at least 2 Rr + this apart
 
 
@@ -191,9 +194,40 @@ def _parse_events(source, events, robots):
     return sorted(out, key=lambda ev: ev.t)
 
 
+def _not_negative(source, key, value, what, fix):
+    """A finite number >= 0, as float; ``what`` names its unit, ``fix`` shows it."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        fail(source, key, 'expected a number of %s, got %r' % (what, value), fix)
+    if value < 0:
+        fail(source, key, 'must be >= 0 %s, got %r' % (what, value), fix)
+    return float(value)
+
+
+def _parse_always(source, key, always, profile):
+    """An ``always`` mapping, checked; ``min_distance: profile`` becomes the profile's bound."""
+    check_keys(source, key, always, ALWAYS_KEYS)
+    a = dict(always)
+    if a.get('min_distance') == 'profile':
+        a['min_distance'] = profile.min_distance
+    elif 'min_distance' in a:
+        d = a['min_distance']
+        if isinstance(d, bool) or not isinstance(d, (int, float)) or not math.isfinite(d):
+            fail(source, key + '.min_distance', 'expected metres or profile, got %r' % (d,),
+                 'write min_distance: profile (2 Rr + the profile\'s margin, %g m for %s) or a '
+                 'number' % (profile.min_distance, profile.name))
+        a['min_distance'] = float(d)
+    if 'max_reverse' in a:
+        a['max_reverse'] = _not_negative(
+            source, key + '.max_reverse', a['max_reverse'], 'seconds',
+            'give the longest reverse drive allowed [s] further than the profile\'s '
+            'reverse_distance (%g m for %s) from the desired posture, e.g. always: '
+            '{max_reverse: 2}' % (profile.reverse_distance, profile.name))
+    return a
+
+
 def _parse_expect(source, expect, robots, events, profile):
     """The ``expect`` entries, checked; ``always: {min_distance: profile}`` becomes the profile's
-    bound (``profiles.RobotProfile.min_distance``)."""
+    bound (``profiles.RobotProfile.min_distance``); rates and durations are numbers >= 0."""
     if expect is not None and not isinstance(expect, list):
         fail(source, 'expect', 'expected a list of checks', 'e.g. [{t: 260, roles: [robot1]}]')
     out = []
@@ -209,20 +243,7 @@ def _parse_expect(source, expect, robots, events, profile):
                     fail(source, key + '.roles', 'unknown robot %r' % r,
                           'use one of %s or "" for a vacancy' % robots)
         if 'always' in x:
-            check_keys(source, key + '.always', x['always'], ALWAYS_KEYS)
-            a = dict(x['always'])
-            if a.get('min_distance') == 'profile':
-                a['min_distance'] = profile.min_distance
-            elif 'min_distance' in a:
-                d = a['min_distance']
-                if isinstance(d, bool) or not isinstance(d, (int, float)) \
-                        or not math.isfinite(d):
-                    fail(source, key + '.always.min_distance', 'expected metres or profile, '
-                          'got %r' % (d,), 'write min_distance: profile (2 Rr + the profile\'s '
-                          'margin, %g m for %s) or a number' % (profile.min_distance,
-                                                                profile.name))
-                a['min_distance'] = float(d)
-            x['always'] = a
+            x['always'] = _parse_always(source, key + '.always', x['always'], profile)
         for name in ('t', 'after', 'until'):
             if name in x:
                 number(source, '%s.%s' % (key, name), x[name])
@@ -246,10 +267,14 @@ def _parse_expect(source, expect, robots, events, profile):
                 fail(source, key + '.tolerance', 'tolerance belongs to reformed_within',
                       'e.g. {after: 259, reformed_within: 15, tolerance: 0.05}')
             number(source, key + '.tolerance', x['tolerance'], positive=True)
-        if not ({'roles', 'always', 'max_slot_error', 'max_tracking_error', 'reformed_within',
-                 'detected_within', 'joined_within'} & set(x)):
-            fail(source, key, 'nothing to check', 'add roles, always, max_slot_error, '
-                  'max_tracking_error, reformed_within, detected_within or joined_within')
+        if 'max_switches_per_min' in x:
+            x['max_switches_per_min'] = _not_negative(
+                source, key + '.max_switches_per_min', x['max_switches_per_min'],
+                'switches per minute', 'give the most switches allowed per minute of a robot\'s '
+                'time with a role, e.g. {after: 300, until: 480, max_switches_per_min: 2}')
+        if not set(CHECK_KEYS) & set(x):
+            fail(source, key, 'nothing to check', 'add %s or %s'
+                 % (', '.join(CHECK_KEYS[:-1]), CHECK_KEYS[-1]))
         out.append(x)
     return out
 
