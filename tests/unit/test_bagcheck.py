@@ -55,6 +55,10 @@ def test_a_bag_of_bags_is_checked_and_summarised_with_the_runners_plots(s4_check
     assert 0.23 <= rep['min_inter_robot_distance_m'] < 0.5
     assert all(g['count'] == 0 for g in rep['localization_gaps'].values())
     assert any('re-formed' in c['check'] and c['ok'] for c in rep['checks'])
+    assert any(line.startswith('switches per minute with a role') for line in checked.lines)
+    assert any(line.startswith('longest reverse drive further than 0.5 m') for line in
+               checked.lines)
+    assert sorted(rep['switches']) == ['robot0', 'robot1', 'robot2', 'robot3']
     with open(out / 'check_bag.json') as f:
         assert json.load(f)['scenario'] == 's4_leader_failure_short'
     for p in PLOTS:

@@ -110,6 +110,41 @@ def test_the_profiles_distance_bound_is_checked_when_the_file_gives_none(run, sc
         'min inter-robot distance 0.2250 m (limit 0.23 m)']
 
 
+def test_switches_per_minute_and_the_longest_reverse_drive(report):
+    """Each robot's switches over its time with a role: robot2, moving up to role 1 after the
+    kill, turns from left to right once (w 0.42 -> -2.38 rad/s, through +-0.375); nobody
+    reverses."""
+    sw = report['switches']
+    assert sorted(sw) == ['robot0', 'robot1', 'robot2']
+    assert sw['robot2']['w_sign'] == 1 and sw['robot2']['avoid_track'] == 0
+    assert sw['robot2']['with_role_min'] == pytest.approx(0.4, abs=0.01)     # 24 s
+    assert sw['robot2']['w_sign_per_min'] == pytest.approx(2.5, abs=0.1)
+    assert sw['robot1']['with_role_min'] == pytest.approx(0.2, abs=0.01)     # killed at 12 s
+    assert all(f['w_sign'] == 0 and f['avoid_track'] == 0 for r, f in sw.items() if r != 'robot2')
+    assert report['reverse_far'] == {'longest_s': 0.0, 'robot': None, 'from_s': None,
+                                     'distance_m': 0.5, 'recorded': 1.0}
+    lines = report_mod.figure_lines(report)
+    assert lines[0].startswith('switches per minute with a role (avoiding<->tracking / w sign): '
+                               'robot0 0.00 / 0.00, robot1 0.00 / 0.00, robot2 0.00 / 2.5')
+    assert lines[1] == 'longest reverse drive further than 0.5 m from the desired posture: none'
+
+
+def test_the_switch_and_reverse_checks_on_a_recorded_run(run, scn, sim_min_distance):
+    ok = dataclasses.replace(scn, expect=[{'max_switches_per_min': 3},
+                                          {'always': {'max_reverse': 0}}])
+    rep = report_mod.make_report(run, ok, WALL, report_mod.Live(sim_min_distance))
+    assert rep['passed'], rep['checks']
+    # the same run with every applied speed backwards: robot2, 0.7 m from role 1 when it is
+    # given it, reverses far from its slot
+    back = dataclasses.replace(run, ground_truth={
+        r: dataclasses.replace(g, v=-g.v) for r, g in run.ground_truth.items()})
+    rep = report_mod.make_report(back, ok, WALL, report_mod.Live(sim_min_distance))
+    bad = [c['check'] for c in rep['checks'] if not c['ok']]
+    assert len(bad) == 1 and bad[0].startswith('longest reverse drive further than 0.5 m from '
+                                               'the desired posture: ') and 'robot2' in bad[0]
+    assert rep['reverse_far']['robot'] == 'robot2' and rep['reverse_far']['longest_s'] > 0.0
+
+
 @pytest.mark.parametrize('expect, failing', [
     ({'t': 14, 'roles': ['robot0', 'robot1', 'robot2']},
      "roles at t=14: expected ['robot0', 'robot1', 'robot2'], got ['robot0', 'robot2', '']"),
@@ -121,6 +156,12 @@ def test_the_profiles_distance_bound_is_checked_when_the_file_gives_none(run, sc
      're-formed (within 0.0001 m) never'),
     ({'after': 12, 'detected_within': 0.01},
      'failure of robot1 at t=12 detected 0.'),
+    ({'max_switches_per_min': 2},
+     'switches per minute over the run: robot2 (the most) avoiding<->tracking 0.00/min (0), '
+     'w sign 2.5'),
+    ({'after': 12, 'robot': 'robot2', 'max_switches_per_min': 0},
+     'switches per minute of robot2 in [12, end]: robot2 avoiding<->tracking 0.00/min (0), '
+     'w sign 5.0'),
 ])
 def test_a_changed_expectation_fails(run, scn, sim_min_distance, expect, failing):
     changed = dataclasses.replace(scn, expect=[expect])

@@ -169,6 +169,7 @@ def summary_lines(rep):
         lines.append('localization gaps of %s: %d%s' % (r, g['count'], '' if not g['count'] else
                      ', longest %.3f s at t = %.3f s, %.3f s missing in all' % (
                          g['longest_s'], g['longest'][0]['t'], g['missing_s'])))
+    lines += report_mod.figure_lines(rep)
     lines += ['[%s] %s' % ('ok' if c['ok'] else 'FAIL', c['check']) for c in rep['checks']]
     lines.append('check_bag: %s' % ('every check holds' if rep['passed'] else 'a check FAILED'))
     return lines

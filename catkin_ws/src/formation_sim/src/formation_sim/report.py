@@ -1,5 +1,6 @@
 """The report of a recorded run (no ROS): metrics, the scenario's checks, role changes, detection
-latencies, join and re-formation times; written as report.json beside the run's plots.
+latencies, join and re-formation times, each robot's switches per minute (chattering) and the
+longest reverse drive far from a desired posture; written as report.json beside the run's plots.
 
 ``make_report`` works on a loaded ``runlog.Run``; ``analyse`` reads the bag (``runlog.load_run``:
 the rosbags library, no ROS, no master) and writes report.json and the plots. Beside the bag, the runner
@@ -114,7 +115,7 @@ def checks(a, min_distance, n_contacts=None, live=None):
     results = metrics.evaluate(
         expect, a.tl, a.slot_err, a.track_err, min_distance, a.clearance,
         contact_count(a, live) if n_contacts is None else n_contacts, run=a.run,
-        events=a.scn.events, heard=live.heard if live is not None else None)
+        events=a.scn.events, heard=live.heard if live is not None else None, profile=a.profile)
     conflicts = role_conflict((r, role, epoch) for _, r, role, epoch, _ in a.run.heartbeats)
     results.append((not conflicts, 'role conflicts %d%s' % (
         len(conflicts), ': %s' % conflicts[:3] if conflicts else '')))
@@ -148,6 +149,47 @@ def event_figures(a, live=None):
             reform['%s %s at %g' % (e.kind, e.target, e.t)] = metrics.reformation_time(
                 a.tl, a.slot_err, e.t)
     return reform, detection, join
+
+
+def _rounded(x, digits=4):
+    return None if x is None or not np.isfinite(x) else round(float(x), digits)
+
+
+def switch_figures(a):
+    """{robot: its switches over the run (metrics.switches)}: counts and rates per minute of
+    its time with a role (None without such time)."""
+    out = {}
+    threshold = metrics.flip_threshold(a.profile)
+    for r in a.scn.robots:
+        sw = metrics.switches(a.run.states.get(r), threshold)
+        mode, w_sign = sw.rates()
+        out[r] = {'avoid_track_per_min': _rounded(mode), 'w_sign_per_min': _rounded(w_sign),
+                  'avoid_track': sw.mode, 'w_sign': sw.w_sign,
+                  'with_role_min': round(sw.minutes, 4)}
+    return out
+
+
+def reverse_figure(a):
+    """The run's longest reverse drive further than the profile's reverse_distance from the
+    desired posture (metrics.longest_reverse): its length, robot and start."""
+    d = a.profile.reverse_distance
+    rev = metrics.longest_reverse(a.tl, metrics.forward_speeds(a.tl, a.run), a.track_err, d)
+    return {'longest_s': round(rev.length, 4), 'robot': rev.robot,
+            'from_s': None if rev.t is None else round(rev.t, 3), 'distance_m': d,
+            'recorded': round(rev.recorded, 4)}
+
+
+def figure_lines(rep):
+    """The switches and reverse figures of a report as lines, for the runner and check_bag."""
+    sw = rep['switches']
+    rev = rep['reverse_far']
+    return [
+        'switches per minute with a role (avoiding<->tracking / w sign): ' + ', '.join(
+            '%s %s' % (r, '-' if f['avoid_track_per_min'] is None else '%.2f / %.2f' % (
+                f['avoid_track_per_min'], f['w_sign_per_min'])) for r, f in sw.items()),
+        'longest reverse drive further than %g m from the desired posture: %s' % (
+            rev['distance_m'], 'none' if rev['robot'] is None else '%.2f s (%s from t = %.2f s)'
+            % (rev['longest_s'], rev['robot'], rev['from_s']))]
 
 
 def _nanmax(a):
@@ -188,6 +230,8 @@ def report_of(a, wall, live=None):
         'reformation_time_s': reform,
         'detection_latency_s': detection,
         'join_time_s': join,
+        'switches': switch_figures(a),
+        'reverse_far': reverse_figure(a),
         'checks': [{'ok': bool(ok), 'check': text} for ok, text in results],
         'passed': all(ok for ok, _ in results),
     }
