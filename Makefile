@@ -5,6 +5,9 @@ STAMP := catkin_ws/devel/setup.bash
 # Debian's ROS lives in /usr/bin/python3; the venv (system site packages) adds the pins.
 RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
 PYTEST_ARGS ?=
+# make test's workers (pytest-xdist): the scenario runs hold simulated time in lockstep and wait
+# for each other's processes, so two of them share the two cores (README "Tests")
+JOBS ?= 2
 
 .PHONY: setup test test-unit test-ros bench demo soak scenarios check-bag clean
 SEED ?= 1
@@ -16,7 +19,7 @@ $(STAMP):
 	bash scripts/setup.sh
 
 test: setup
-	$(RUN) python -m pytest tests $(PYTEST_ARGS)
+	$(RUN) python -m pytest tests -n $(JOBS) --dist loadgroup $(PYTEST_ARGS)
 
 test-unit: $(STAMP)
 	$(RUN) python -m pytest tests/unit $(PYTEST_ARGS)

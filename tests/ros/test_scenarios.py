@@ -109,6 +109,7 @@ def s4_leader_failure(ros_env, tmp_path_factory):
     return run_scenario(ros_env, 's4_leader_failure', out), out
 
 
+@pytest.mark.xdist_group('s4_leader_failure')     # one worker runs the shared run once
 def test_s4_leader_failure_and_recovery(s4_leader_failure):
     """Thesis S4: the leader killed at t = 259 s is replaced by role 1 within 0.3 s, which then
     drives onto the reference; the failed leader comes back at 400 s as a new robot on role 3
@@ -148,6 +149,7 @@ def figures(out):
             rep['min_inter_robot_distance_m'])
 
 
+@pytest.mark.xdist_group('s4_leader_failure')
 def test_s4_leader_failure_reproduces_on_a_loaded_machine(ros_env, tmp_path, s4_leader_failure):
     """The tick order (README "Tick order"): s4_leader_failure on the idle machine and with two
     CPU burners running gives the same verdicts, role tables and detection latencies,
@@ -328,6 +330,7 @@ def seeded_soak(ros_env, tmp_path_factory):
 
 
 @pytest.mark.soak
+@pytest.mark.xdist_group('seeded_soak')
 def test_seeded_soak_detects_every_failure_takes_every_robot_back_and_stays_safe(seeded_soak):
     """Each event of the soak on its own: every kill detected within 0.3 s, every relaunched
     robot on a role or standby within 1 s, every event followed by a re-formed team; no contact,
@@ -353,6 +356,7 @@ def test_seeded_soak_detects_every_failure_takes_every_robot_back_and_stays_safe
                    'its slot re-forms in about 72 s (three runs: 71.80, 71.79, 71.88 s); the '
                    'bound stays 60 s', strict=False)
 @pytest.mark.soak
+@pytest.mark.xdist_group('seeded_soak')
 def test_seeded_soak_reforms_within_60_s_of_every_event(seeded_soak):
     res, rep = seeded_soak
     late = {k: t for k, t in rep['reformation_time_s'].items() if t is None or t > 60.0}
