@@ -7,7 +7,7 @@ profile: epuck2
 formation: square_epuck
 trajectory: {type: circle, center: [0, 0], radius: 0.4, period: 180}
 mode: failover
-controller: {eps: 0.9, b: 10, k: 2.2, delta: 0.05}
+controller: {delta: 0.05}          # the e-puck2 default gains (config/profiles.yaml)
 events:
   - {t: 60, kill: robot0}
 expect:

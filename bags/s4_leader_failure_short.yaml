@@ -7,7 +7,6 @@ profile: generic
 formation: rhombus
 trajectory: {type: circle, center: [0, 0], radius: 4.0, period: 180}
 mode: failover
-controller: {eps: 0.5, b: 60, v_avoid: 0.3}
 events:
   - {t: 60, kill: robot0}
   - {t: 90, launch: robot0}

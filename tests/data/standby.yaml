@@ -1,4 +1,4 @@
-# Five robots for four roles: robot4 waits in standby (holding still behind the start) and
+# Five robots for four roles: robot4 waits in standby (at its parking place, off the path) and
 # takes the first free role, role 3, when robot1 fails at t = 30 s (robot2 2 -> 1, robot3 3 -> 2).
 name: standby
 robots: [robot0, robot1, robot2, robot3, robot4]
@@ -6,7 +6,7 @@ profile: generic
 formation: rhombus
 trajectory: {type: circle, center: [0, 0], radius: 4.0, period: 180}
 mode: failover
-controller: {eps: 0.5, b: 60, v_avoid: 0.3}     # as the S4 scenarios
+# the generic default gains (config/profiles.yaml), as the S4 scenarios
 events:
   - {t: 30, kill: robot1}
 expect:

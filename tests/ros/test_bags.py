@@ -33,7 +33,7 @@ def test_minimal_compressed_bag_is_checked_and_replayed(ros_env, tmp_path):
         compression = b.get_compression_info().compression
     scn = scenario_mod.load(SMALL_KILL)
     # what the report, check_bag and the replay read, no /tf, no /rosout (/sim/contacts: none)
-    want = {'/team/roles', '/team/heartbeat', '/team/leader_state', '/sim/stats',
+    want = {'/team/roles', '/team/heartbeat', '/team/leader_state', '/sim/stats', '/sim/truth',
             SCENARIO_TOPIC} | {'/%s/%s' % (r, t) for r in scn.robots for t in (
                 'ground_truth', 'pose', 'mobile_base/cmd_vel', 'controller/state',
                 'driver/status')}

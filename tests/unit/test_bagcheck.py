@@ -67,8 +67,8 @@ def test_a_bag_of_bags_is_checked_and_summarised_with_the_runners_plots(s4_check
 
 def test_without_ground_truth_the_poses_are_measured_and_it_says_so(tmp_path, s4_checked):
     bag = str(tmp_path / 'no_gt.bag')
-    write_filtered(S4, bag, lambda t: not t.endswith('/ground_truth'))
-    assert not any(t.endswith('/ground_truth') for t in topics(bag))
+    write_filtered(S4, bag, lambda t: not t.endswith('/ground_truth') and t != '/sim/truth')
+    assert not any(t.endswith('/ground_truth') or t == '/sim/truth' for t in topics(bag))
     checked = bagcheck.check(bag)
     assert checked.report['positions_from'] == 'pose'
     assert any("the localization's pose topics" in line for line in checked.lines)

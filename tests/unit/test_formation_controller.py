@@ -16,8 +16,9 @@ from formation_control.trajectories import make_trajectory
 DT = 0.05                                   # [s] control period
 CIRCLE = {'type': 'circle', 'center': [0.0, 0.0], 'radius': 4.0, 'period': 180}
 SLOTS = [Slot(1.0, math.radians(135)), Slot(1.0, math.radians(195))]
-# explicit gains (S4's): the tests do not depend on the default gains table
-GAINS = {'eps': 0.5, 'b': 60.0, 'k': 1.8, 'v_avoid': 0.25}
+# explicit gains (S4's), eq. 3.12 alone (the approach: test_approach.py): the tests do not
+# depend on the default gains table
+GAINS = {'eps': 0.5, 'b': 60.0, 'k': 1.8, 'v_avoid': 0.25, 'approach': 0}
 GENERIC = get_profile('generic')
 
 

@@ -176,3 +176,19 @@ def test_driver_silence_counts_in_wall_time_too_when_a_wall_clock_is_given():
     assert h.check(10.6) == (hm.OK, '')
     wall[0] = 100.6                               # now silent in both
     assert h.check(10.6) == (hm.NO_DRIVER, 'driver/status silent for more than 0.50 s')
+
+
+def test_while_time_runs_faster_than_real_time_a_late_status_needs_2_s_of_wall_silence():
+    """Three team runs on two cores: two controllers read their status 0.5 s late in wall
+    time (5 s of simulated time) and reported NO_DRIVER, a false failure. Faster than real time
+    the silence must last FAST_WALL_SILENCE wall seconds; at real time the pose timeout."""
+    wall = [100.0]
+    h = hm.Health(0.5, wall_clock=lambda: wall[0])
+    h.on_pose(10.0)
+    h.on_driver_status(10.0, DIAG_OK, 'connected')
+    h.on_pose(15.0)
+    wall[0] = 100.6                               # 5 s simulated, 0.6 s wall: read late
+    assert h.check(15.0) == (hm.OK, '')
+    h.on_pose(30.0)
+    wall[0] = 100.0 + hm.FAST_WALL_SILENCE + 0.01  # 20 s simulated, 2 s wall: silent
+    assert h.check(30.0) == (hm.NO_DRIVER, 'driver/status silent for more than 0.50 s')

@@ -460,7 +460,7 @@ def run_e3_1(request):
     path at t ~ 122 s. Start (chosen) 1 cm off the reference. Run to 270 s (one lap and a
     half: the e-puck's tracking gains, a ~ 0.06 1/s, converge slowly; the next encounter is at
     t ~ 302 s)."""
-    av = LimitCycleAvoider.for_profile(EPUCK, k=2.2)
+    av = LimitCycleAvoider.for_profile(EPUCK, k=2.2, v_nominal=0.03)   # e3_1.yaml's
     return simulate('E3-1 (%s)' % request.param, Circle((0, 0), 0.4, 180),
                     (0.41, -0.01, math.radians(90)),
                     [Obstacle('robot1', -0.18, -0.36, 0.035, request.param)],

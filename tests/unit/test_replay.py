@@ -21,6 +21,7 @@ import os
 import pytest
 
 from formation_control.membership import RoleManager
+from formation_control.profiles import get_profile
 from formation_control.robot_controller import RobotController
 from formation_sim import replay
 from formation_sim.bagcheck import load_scenario
@@ -101,7 +102,7 @@ def changed_gain_factory(**gains):
 @pytest.mark.parametrize('gain', ['b', 'eps'])
 def test_a_changed_tracking_gain_is_not_reproduced(gain):
     scn, rec = load('s4_leader_failure')
-    value = dict(scn.controller)[gain] * 1.01
+    value = dict(get_profile(scn.profile).gains, **scn.controller)[gain] * 1.01
     ticks = replay.replay_controller(rec, scn, 'robot1', changed_gain_factory(**{gain: value}))
     bad, n = replay.compare_states(rec, 'robot1', ticks, TOL)
     # (in steady state the errors, and so what the gains multiply, are about 1e-7 m: the

@@ -66,8 +66,9 @@ def test_a_follower_heads_for_its_slot_with_the_leaders_state():
     assert tick.notes == [(False, 'waiting (no fresh leader state) at t = 1.00 s')]
     rc.on_leader_state('robot0', 1.0, LeaderState(4.0, 0.0, math.pi / 2, 0.14, 0.035))
     tick = rc.on_pose(1.05, (3.0, -1.0, math.pi / 2))
-    assert tick.out.mode == 'tracking' and tick.cmd[0] > 0.0 and tick.leader_state is None
-    assert tick.notes == [(False, 'tracking at t = 1.05 s')]
+    # 1.4 m from its slot: it approaches it (formation_control.approach)
+    assert tick.out.mode == 'approaching' and tick.cmd[0] > 0.0 and tick.leader_state is None
+    assert tick.notes == [(False, 'approaching at t = 1.05 s')]
 
 
 def test_an_older_role_table_changes_nothing():
@@ -194,7 +195,7 @@ def test_a_follower_waits_for_the_state_its_leader_owes_and_not_for_a_failed_one
     assert rc.wait_for_inputs(1.15, 5.0) == []
     assert 0.03 < time.monotonic() - t0 < 4.0
     tick = rc.on_pose(1.15, (3.0, -1.0, math.pi / 2))
-    assert tick.out.mode == 'tracking'
+    assert tick.out.mode == 'approaching'
     # tick 1.2: the leader failed after 1.1: its state of 1.15 never comes; the wait gives up
     assert rc.wait_for_inputs(1.2, 0.05) == ['leader']
     rc.on_pose(1.2, (3.0, -1.0, math.pi / 2))

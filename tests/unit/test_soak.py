@@ -60,4 +60,4 @@ def test_soak_scenario_checks_every_event_on_its_own():
     always = [x['always'] for x in scn.expect if 'always' in x]
     assert always == [{'min_distance': pytest.approx(0.23), 'max_contacts': 0}]   # 2 Rr + 2 cm
     assert data['expect'][-1] == {'always': {'min_distance': 'profile', 'max_contacts': 0}}
-    assert scn.controller == base['controller']
+    assert scn.controller == base.get('controller', {})      # (the base's gains, if any)

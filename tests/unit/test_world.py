@@ -96,13 +96,14 @@ def test_profile_file_rejects_unknown_keys(tmp_path):
 
 
 GOOD = 'radius: 1, axle: 1, wheel_diameter: 1, wheel_limit: 1'
-GAINS = 'gains: {eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4}'
+GAINS = 'gains: {eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 0.2}'
 
 
 def test_default_gains_come_from_the_profiles_file(tmp_path, monkeypatch):
     g = get_profile('generic').gains
-    assert g == {'eps': 0.9, 'b': 2.0, 'k': 1.8, 'v_avoid': 0.25}          # thesis simulations
-    assert get_profile('epuck2').gains == {'eps': 0.9, 'b': 10.0, 'k': 2.2, 'v_avoid': 0.03}
+    assert g == {'eps': 0.5, 'b': 60.0, 'k': 1.8, 'v_avoid': 0.25, 'approach': 0.3}     # S4's
+    assert get_profile('epuck2').gains == {'eps': 0.5, 'b': 6000.0, 'k': 2.2, 'v_avoid': 0.05,
+                                           'approach': 0.05}     # S4's scaled to the E4 circle
     p = tmp_path / 'profiles.yaml'
     p.write_text('generic: {%s, %s}\n' % (GOOD, GAINS))
     monkeypatch.setattr(profiles, '_CACHE', {})
@@ -110,17 +111,21 @@ def test_default_gains_come_from_the_profiles_file(tmp_path, monkeypatch):
     other = get_profile('generic')
     c = FormationController(other, None, [])
     assert (c.tracker.eps, c.tracker.b, c.avoider.k, c.avoider.v_nominal) == (0.5, 7.0, 1.1, 0.4)
+    assert c.approach.distance == 0.2
     a = LimitCycleAvoider.for_profile(other)
     assert (a.k, a.v_nominal) == (1.1, 0.4)
     # a scenario's controller: keys still override the profile's
-    c = FormationController(other, None, [], {'eps': 0.8, 'v_avoid': 0.2})
+    c = FormationController(other, None, [], {'eps': 0.8, 'v_avoid': 0.2, 'approach': 0})
     assert (c.tracker.eps, c.tracker.b, c.avoider.v_nominal) == (0.8, 7.0, 0.2)
+    assert c.approach is None                   # approach: 0, eq. 3.12 alone (the thesis)
 
 
 @pytest.mark.parametrize('gains, match', [
-    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, kp: 3}', r"unknown gain key\(s\) \['kp'\]"),
-    ('{eps: 0.5, b: 7, k: 1.1}', r"missing gain key\(s\) \['v_avoid'\]"),
-    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: -1}', 'v_avoid: expected a finite number > 0'),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 1, kp: 3}',
+     r"unknown gain key\(s\) \['kp'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1, approach: 1}', r"missing gain key\(s\) \['v_avoid'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4}', r"missing gain key\(s\) \['approach'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: -1, approach: 1}', 'v_avoid: expected a finite number > 0'),
     ('[0.9, 2]', 'expected a mapping'),
 ])
 def test_profile_file_rejects_bad_gains_naming_file_and_key(tmp_path, gains, match):

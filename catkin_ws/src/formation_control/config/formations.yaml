@@ -19,3 +19,20 @@ square_epuck:   # E3-2 / E4: 4 e-puck2 on a square of side 0.15 m
     - {l: 0.15, phi_deg: 270}
     - {l: 0.212, phi_deg: 225}
     - {l: 0.15, phi_deg: 180}
+v6:             # 7 robots (generic): a V of two arms of three behind the leader, 1 m apart
+  slots:
+    - {l: 1.0, phi_deg: 135}
+    - {l: 1.0, phi_deg: 225}
+    - {l: 2.0, phi_deg: 135}
+    - {l: 2.0, phi_deg: 225}
+    - {l: 3.0, phi_deg: 135}
+    - {l: 3.0, phi_deg: 225}
+chevron7:       # 8 robots (generic): the V of v6 and one in its middle, 2 m behind the leader
+  slots:
+    - {l: 1.0, phi_deg: 135}
+    - {l: 1.0, phi_deg: 225}
+    - {l: 2.0, phi_deg: 135}
+    - {l: 2.0, phi_deg: 225}
+    - {l: 3.0, phi_deg: 135}
+    - {l: 3.0, phi_deg: 225}
+    - {l: 2.0, phi_deg: 180}

@@ -26,13 +26,23 @@ epuck2:
   # the issue's render, 1920x1080 at f = 1400 px from 2 m sees 2.7 m x 1.5 m of floor
   tag: {size: 0.04, height: 0.05}
   camera: {z: 2.0, resolution: [1920, 1080], f: 1400}
-  gains:                      # the thesis's experiments (e-puck2): eps 0.9, b 10, k 2.2
-    eps: 0.9
-    b: 10.0
+  # the default gains of every e-puck2 scenario (issue 14; E3-1 and E3-2 carry the thesis's
+  # experiments' own: eps 0.9, b 10, k 2.2). S4's generic set scaled to the E4 circle: b [1/m^2]
+  # scales with 1 / length^2 (b vr^2 is a rate squared), so 60 on the 4 m circle is 6000 on the
+  # 0.4 m one; the thesis's b = 10 is 20 times softer than its own simulations' b = 2 scaled (200),
+  # and a follower then took ~60 s to come within 1 cm of a slot 0.15 m away (2.4 s with these)
+  gains:
+    eps: 0.5
+    b: 6000.0
     k: 2.2
-    # 2x the E-scenario reference of 0.014 m/s and 1.4x its fastest slot, ~23 % of the
-    # 0.129 m/s wheel limit, leaving room to turn
-    v_avoid: 0.03
+    # 3.6x the E-scenario reference of 0.014 m/s, 39 % of the 0.129 m/s wheel limit (E4, a
+    # follower's failure, 1 cm: 14.8 s with 0.03, 13.9 s with 0.05; with 0.08 a robot moving up
+    # a role kept station on a cycle beside a team-mate for good)
+    v_avoid: 0.05
+    # beyond this distance [m] from its desired posture a robot drives forward to it at 80 % of
+    # its top speed, blended into eq. 3.12 from half of it (formation_control.approach): a third
+    # of the square's 0.15 m slot spacing
+    approach: 0.05
 generic:
   # The thesis does not name its simulated robot; its 4 m circles need 0.14-0.18 m/s on the
   # slots and more to catch up after a failure: a TurtleBot3-sized robot with headroom.
@@ -47,11 +57,19 @@ generic:
   # (18 m x 10 m), where a 0.3 m tag spans 26 px as the e-puck2's 4 cm tag spans 28 px from 2 m
   tag: {size: 0.3, height: 0.2}
   camera: {z: 16.0, resolution: [1920, 1080], f: 1400}
-  gains:                      # the thesis's simulations: eps 0.9, b 2, k 1.8
-    eps: 0.9
-    b: 2.0
+  # the default gains of every generic scenario (issue 14; S3-1 .. S3-5 carry the thesis's
+  # simulations' own: eps 0.9, b 2, k 1.8): S4's, chosen there because with the thesis's the
+  # team re-formed 24 s after the leader's failure; a stiff lateral gain (ky = b vr) and a
+  # softer longitudinal one (kx = 2 eps sqrt(wr^2 + b vr^2)) bring the robots moving up a role
+  # onto their new slots sooner
+  gains:
+    eps: 0.5
+    b: 60.0
     k: 1.8
     # above the reference's 0.14-0.18 m/s so that an avoiding robot that fell behind loses no
-    # more ground (a kinematic prototype re-formed S4 with it); on the cycle around a 0.14 m
-    # obstacle the outer wheel then runs at the 0.30 m/s limit
+    # more ground; on the cycle around a 0.14 m obstacle the outer wheel then runs at the
+    # 0.30 m/s limit (S4 chose 0.3, the wheel limit itself: its leader failure re-formed in
+    # 10.9 s against 11.6 s with 0.25)
     v_avoid: 0.25
+    # a third of the 1 m slot spacing of the S4 rhombus (as the e-puck2's 0.05 m of 0.15 m)
+    approach: 0.3

@@ -5,8 +5,9 @@ string robot
 # The role (0 = leader, -1 = none) and role-table epoch acted on.
 int32 role
 uint32 epoch
-# "tracking", "avoiding", "waiting" (no leader state / no role), "holding" (reference stopped),
-# "no_pose" (pose stale: robot stopped).
+# "tracking", "approaching" (tracking, far from the desired posture: driving forward to it,
+# formation_control.approach), "avoiding", "waiting" (no leader state / no role), "holding"
+# (reference stopped), "no_pose" (pose stale: robot stopped).
 string mode
 # The obstacle being avoided ("" when tracking): "obstacle<k>" or a robot name.
 string obstacle

@@ -8,7 +8,7 @@ formation: {slots: []}
 trajectory: {type: circle, center: [0, 0], radius: 0.4, period: 180}
 obstacles: [{x: -0.18, y: -0.36, r: 0.035}]
 initial_poses: {robot0: {x: 0.41, y: -0.01, theta_deg: 90}}   # (chosen) near the path
-controller: {eps: 0.9, b: 10, k: 2.2}
+controller: {eps: 0.9, b: 10, k: 2.2, v_avoid: 0.03, approach: 0}   # the thesis's experiments
 expect:
   - {always: {min_obstacle_clearance: 0.05, max_contacts: 0}}   # d - Ro - Rr
   - {after: 235, until: 270, robot: robot0, max_tracking_error: 0.01}

@@ -12,7 +12,7 @@ mode: {rotate: {period: lap}}
 # (chosen) delta 0.05 m (default 2 Rr = 0.07 m): adjacent slots are 0.15 m apart, so with the
 # default Ri = Ro + Rr + delta = 0.14 m a robot reaching its slot grazed its neighbour's region
 # and orbited the moving neighbour for 75 - 90 s after each switch; with Ri = 0.12 m it does not.
-controller: {eps: 0.9, b: 10, k: 2.2, delta: 0.05}
+controller: {eps: 0.9, b: 10, k: 2.2, delta: 0.05, v_avoid: 0.03, approach: 0}
 expect:
   - {t: 90, roles: [robot0, robot1, robot2, robot3]}
   - {t: 270, roles: [robot1, robot2, robot3, robot0]}

@@ -8,16 +8,16 @@ profile: epuck2
 formation: square_epuck
 trajectory: {type: circle, center: [0, 0], radius: 0.4, period: 180}
 mode: failover
-# Experimental gains (eps 0.9, b 10, k 2.2); delta 0.05 m as E3-2: the square's adjacent
+# The e-puck2 default gains (config/profiles.yaml); delta 0.05 m as E3-2: the square's adjacent
 # slots are 0.15 m apart, so the region of influence Ri = Ro + Rr + delta must stay below that.
-controller: {eps: 0.9, b: 10, k: 2.2, delta: 0.05}
+controller: {delta: 0.05}
 events:
   - {t: 259, kill: robot1}
 expect:
   - {t: 258, roles: [robot0, robot1, robot2, robot3]}
   - {t: 260, roles: [robot0, robot2, robot3, ""]}
   - {after: 60, until: 259, max_slot_error: 0.001}
-  - {after: 259, reformed_within: 60}
+  - {after: 259, reformed_within: 10, tolerance: 0.01}   # a follower's failure (issue 14)
   - {after: 259, detected_within: 0.3}      # robot1's failure noticed (the role table)
-  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 1 cm = 0.08 m
+  - {always: {min_distance: profile, max_contacts: 0, max_reverse: 2}}   # 2 Rr + 1 cm = 0.08 m
 duration: 300

@@ -7,6 +7,7 @@ profile: generic
 formation: triangle_s3_4
 trajectory: {type: circle, center: [7, 7], radius: 4.0, period: 180}
 mode: {rotate: {period: 60}}
+controller: {eps: 0.9, b: 2, k: 1.8, approach: 0}   # the thesis's simulation gains, eq. 3.12 alone
 expect:
   - {t: 30, roles: [robot0, robot1, robot2]}
   - {t: 90, roles: [robot1, robot2, robot0]}

@@ -8,6 +8,7 @@ profile: generic
 formation: arc_s3_5
 trajectory: {type: line, start: [1, 1], heading_deg: 45, speed: 0.11495}
 mode: {rotate: {period: 40}}
+controller: {eps: 0.9, b: 2, k: 1.8, approach: 0}   # the thesis's simulation gains, eq. 3.12 alone
 expect:
   - {t: 20, roles: [robot0, robot1, robot2, robot3]}
   - {t: 60, roles: [robot1, robot2, robot3, robot0]}

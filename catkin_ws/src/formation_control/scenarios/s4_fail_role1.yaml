@@ -6,11 +6,7 @@ profile: generic
 formation: rhombus
 trajectory: {type: circle, center: [0, 0], radius: 4.0, period: 180}
 mode: failover
-# (chosen) eps 0.5, b 60, v_avoid 0.3 m/s: with the thesis's simulation gains (eps 0.9, b 2)
-# the team re-forms 24 s after the leader's failure (goal 15 s). The robots moving up a role
-# catch up 1 m at the 0.30 m/s wheel limit; a stiff lateral gain (k2 = b vd) and a softer
-# longitudinal one (k1 = 2 eps sqrt(wd^2 + b vd^2)) bring them onto their new slots sooner.
-controller: {eps: 0.5, b: 60, v_avoid: 0.3}
+# The generic default gains (config/profiles.yaml).
 events:
   - {t: 259, kill: robot1}
 expect:
@@ -19,5 +15,5 @@ expect:
   - {after: 60, until: 259, max_slot_error: 0.001}
   - {after: 259, reformed_within: 15}
   - {after: 259, detected_within: 0.3}      # robot1's failure noticed (the role table)
-  - {always: {min_distance: profile, max_contacts: 0}}   # 2 Rr + 2 cm = 0.23 m
+  - {always: {min_distance: profile, max_contacts: 0, max_reverse: 2}}   # 2 Rr + 2 cm = 0.23 m
 duration: 300

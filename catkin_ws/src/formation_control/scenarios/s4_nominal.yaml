@@ -7,11 +7,7 @@ formation: rhombus
 trajectory: {type: circle, center: [0, 0], radius: 4.0, period: 180}
 mode: failover
 localization: ideal
-# (chosen) eps 0.5, b 60, v_avoid 0.3 m/s: with the thesis's simulation gains (eps 0.9, b 2)
-# the team re-forms 24 s after the leader's failure (goal 15 s). The robots moving up a role
-# catch up 1 m at the 0.30 m/s wheel limit; a stiff lateral gain (k2 = b vd) and a softer
-# longitudinal one (k1 = 2 eps sqrt(wd^2 + b vd^2)) bring them onto their new slots sooner.
-controller: {eps: 0.5, b: 60, v_avoid: 0.3}
+# The generic default gains (config/profiles.yaml).
 expect:
   # (measured: slot error at most 0.24 um, the leader's 0.97 um)
   - {after: 60, until: 240, max_slot_error: 0.000005}

@@ -18,12 +18,21 @@ the robot, and the role manager takes the role of a robot that reports anything 
   Silence counts in ROS time and, when a wall clock is given (the node's), in wall time too:
   the status arrives on its own connection, outside the simulator's lockstep, so on a loaded
   computer running faster than real time its messages may be read late in simulated time
-  without the driver having stopped; on real robots (wall time) the two are the same.
+  without the driver having stopped; then (ROS time running faster than wall time) the silence
+  must last FAST_WALL_SILENCE wall seconds. On real robots (wall time) the two are the same.
 * Both at once: NO_DRIVER is reported (with a dead driver the robot cannot move whatever
   localization says, and the driver's message is the more useful reason).
 
 Pure (no rospy, no message import): times are floats [s] of ROS time.
 """
+
+# A status read late is not a silent driver: while simulated time runs faster than real time
+# (ROS time over wall time above FAST_RATIO) the status must also be silent for this much wall
+# time; two controllers on two loaded cores (three team runs at once) read theirs 0.5 s late,
+# and the role manager took both their roles (a false failure). On real robots (ROS time is wall
+# time) the pose timeout alone counts.
+FAST_RATIO = 1.5
+FAST_WALL_SILENCE = 2.0    # [s]
 
 # formation_control/Heartbeat health constants
 OK = 0
@@ -86,10 +95,18 @@ class DriverWatchdog:
         self.heard_wall = self.wall_clock() if self.wall_clock else None
 
     def silent(self, now):
-        """Whether the status has been silent for longer than the timeout at ``now``."""
-        if now - self.heard <= self.timeout:
+        """Whether the status has been silent for longer than the timeout at ``now``: in ROS
+        time, and in wall time when a wall clock is given; while ROS time runs faster than wall
+        time (FAST_RATIO), for FAST_WALL_SILENCE wall seconds at least."""
+        ros = now - self.heard
+        if ros <= self.timeout:
             return False
-        return self.wall_clock is None or self.wall_clock() - self.heard_wall > self.timeout
+        if self.wall_clock is None:
+            return True
+        wall = self.wall_clock() - self.heard_wall
+        allowed = max(self.timeout, FAST_WALL_SILENCE) if ros > FAST_RATIO * wall \
+            else self.timeout
+        return wall > allowed
 
     def check(self, now):
         """The NO_DRIVER reason at time ``now`` [s], or '' while the driver is fine."""

@@ -7,7 +7,9 @@ wheels by the same factor, which keeps the path curvature w / v.
 
 ``gains``: the controllers' defaults for the robot type, under the names of a scenario's
 ``controller:`` keys: eps, b (tracking, eq. 3.12), k (limit-cycle orientation gain, eq. 3.16),
-v_avoid (nominal speed on a limit cycle [m/s]). A scenario's ``controller:`` overrides them.
+v_avoid (nominal speed on a limit cycle [m/s]), approach (the distance [m] from the desired posture
+beyond which the robot approaches it forward at its own speed, ``approach``). A scenario's
+``controller:`` overrides them (``approach: 0``: tracking alone, the thesis).
 
 ``min_distance_margin``: the profile's one distance bound, ``min_distance`` = 2 Rr + this margin
 [m], the closest two robots' centres may come in any run (a scenario's
@@ -29,7 +31,7 @@ from formation_control import kinematics
 from formation_control.paths import PROFILES_FILE
 from formation_control.safety import STOP_GAP
 
-GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid')
+GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid', 'approach')
 REVERSE_DISTANCE = 0.5   # [m] reverse_distance of a profile without the key (generic scale)
 
 

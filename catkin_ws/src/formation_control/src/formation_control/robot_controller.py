@@ -73,7 +73,7 @@ class RobotController:
                                 'them' % (scenario.source, name, scenario.robots))
         self.name = name
         self.core = FormationController(profile, scenario.make_trajectory(), scenario.slots,
-                                        scenario.controller)
+                                        scenario.controller, scenario.parking_place(name))
         self.view = TeamView(name, scenario.robots, scenario.n_roles, profile.radius,
                              scenario.obstacles, static_roles)
         self.health = health_mod.Health(pose_timeout, wall_clock)
@@ -156,9 +156,10 @@ class RobotController:
             role, epoch = self.view.role_epoch()
             leader, leader_t = self.view.leader_state(before=t)
             obstacles = self.view.obstacles(upto=t)
+            standby = self.view.on_standby()
             self.health.on_pose(t)
             status, notes = self._set_status(self.health.check(t))
-        out = self.core.step(t, pose, role, leader, leader_t, obstacles)
+        out = self.core.step(t, pose, role, leader, leader_t, obstacles, standby)
         cmd = (out.v, out.w) if status[0] == health_mod.OK else (0.0, 0.0)
         # the filter predicts with the command that moved the robot since the previous pose
         state = self.core.leader_state(t, pose, *self.last_cmd) if role == 0 else None

@@ -18,14 +18,15 @@ from formation_control.paths import FORMATIONS_FILE, SCENARIO_DIR
 from formation_control.posture import LeaderState, desired_posture, slot_position
 from formation_control.profiles import get_profile
 from formation_control.schema import ScenarioError, check_keys, fail, load_yaml, number  # noqa: F401 (ScenarioError re-exported)
+from formation_control.parking import circle_parking
 from formation_control.trajectories import make_trajectory
 
 TOP_KEYS = {'name', 'description', 'robots', 'profile', 'formation', 'trajectory', 'mode',
             'localization', 'initial_poses', 'obstacles', 'events', 'expect', 'duration',
-            'controller', 'sim', 'role_manager', 'seed', 'camera'}
+            'controller', 'sim', 'role_manager', 'seed', 'camera', 'parking'}
 REQUIRED = ('name', 'robots', 'trajectory', 'duration')
 CONTROLLER_KEYS = {'eps', 'b', 'k', 'delta', 'eps_c', 'hysteresis', 'v_avoid', 'pose_timeout',
-                   'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain'}
+                   'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain', 'approach'}
 SIM_KEYS = {'speedup', 'clock_period', 'physics_rate', 'pose_rate', 'ground_truth_rate',
             'cmd_timeout', 'watchdog', 'pose_noise_xy', 'pose_noise_theta_deg', 'pose_latency',
             'pose_dropout', 'wheel_bias_std', 'wheel_factor_std', 'accel_limit', 'bounds'}
@@ -73,6 +74,7 @@ class Scenario:
     role_manager: dict = field(default_factory=dict)
     seed: int = 0
     camera: Dict = field(default_factory=dict)   # the overhead camera (camera_setup)
+    parking: Dict[str, Tuple[float, float]] = field(default_factory=dict)   # given places
     source: str = '<string>'
     description: str = ''
 
@@ -83,15 +85,29 @@ class Scenario:
     def make_trajectory(self):
         return make_trajectory(self.trajectory)
 
+    def parking_place(self, robot):
+        """(x, y, theta) where ``robot`` waits without a role: the scenario's ``parking``, else
+        on a circle one clear of the path (``parking.circle_parking``, by join order); None on
+        other trajectories (it holds still where it is)."""
+        if robot in self.parking:
+            x, y = self.parking[robot]
+            return (x, y, 0.0)
+        places = circle_parking(self.make_trajectory(), self.slots,
+                                get_profile(self.profile).radius, len(self.robots))
+        return None if places is None else places[self.robots.index(robot)]
+
     def initial_pose(self, robot):
         """The robot's start pose: from ``initial_poses``, else on its join-order slot at t = 0
-        (the leader on the reference; robots beyond the slots behind the last one)."""
+        (the leader on the reference; robots beyond the slots at their parking place, else
+        behind the last one)."""
         if robot in self.initial_poses:
             return self.initial_poses[robot]
         ref = self.make_trajectory().sample(0.0)
         i = self.robots.index(robot)
         if i == 0:
             return (ref.x, ref.y, ref.theta)
+        if i > len(self.slots) and self.parking_place(robot) is not None:
+            return self.parking_place(robot)
         if i <= len(self.slots):
             s = self.slots[i - 1]
         else:   # standby robots wait behind the formation, spaced by 3 Rr
@@ -318,6 +334,13 @@ def parse(data, source='<string>', formations_file=None):
         check_keys(source, key, p, {'x', 'y', 'theta_deg'})
         poses[r] = (number(source, key + '.x', p.get('x')), number(source, key + '.y', p.get('y')),
                     math.radians(number(source, key + '.theta_deg', p.get('theta_deg', 0.0))))
+    parking = {}
+    for r, p in (data.get('parking') or {}).items():
+        key = 'parking.%s' % r
+        if r not in robots:
+            fail(source, key, 'unknown robot %r' % r, 'use one of %s' % robots)
+        check_keys(source, key, p, {'x', 'y'})
+        parking[r] = (number(source, key + '.x', p.get('x')), number(source, key + '.y', p.get('y')))
     obstacles = []
     for k, o in enumerate(data.get('obstacles') or []):
         key = 'obstacles[%d]' % k
@@ -339,7 +362,7 @@ def parse(data, source='<string>', formations_file=None):
         duration=number(source, 'duration', data['duration'], positive=True),
         controller=dict(data.get('controller') or {}), sim=dict(data.get('sim') or {}),
         role_manager=dict(data.get('role_manager') or {}), seed=int(data.get('seed', 0)),
-        camera=dict(data.get('camera') or {}),
+        camera=dict(data.get('camera') or {}), parking=parking,
         source=source, description=str(data.get('description', '')))
     if 'camera' in data:   # checked here; again with the roster's tags by check_team
         from formation_control.camera_setup import camera_setup, team_tags

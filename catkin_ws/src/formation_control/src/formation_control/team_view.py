@@ -118,6 +118,10 @@ class TeamView:
         slots = list(t.slots)
         return (slots.index(self.name) if self.name in slots else NO_ROLE), t.epoch
 
+    def on_standby(self):
+        """Whether the table in force lists this robot on standby (no role)."""
+        return self.table is not None and self.name in tuple(self.table.standby)
+
     def leader_robot(self):
         """The robot whose leader state counts: the newest table's role 0, else the join
         order's first robot; None (or "") when role 0 is vacant."""

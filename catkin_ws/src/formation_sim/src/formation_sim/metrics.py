@@ -38,6 +38,7 @@ from typing import Optional
 
 import numpy as np
 
+from formation_control.approach import MODE as APPROACHING   # (tracking, far from the posture)
 from formation_control.limit_cycle import MODES
 from formation_control.posture import slot_position
 
@@ -343,7 +344,7 @@ def switches(states, threshold, after=None, until=None):
     """``Switches`` of one controller (runlog.States, or None) from its states with a role
     (role >= 0) in [after, until].
 
-    Modes latch on 'tracking' / 'avoiding' (other modes hold the latch); w latches on +1 above
+    Modes latch on 'tracking' (or 'approaching') / 'avoiding' (other modes hold the latch); w latches on +1 above
     ``threshold`` and -1 below -``threshold`` (inside the band, or NaN, it holds); a change of
     either latch is one switch. Samples without a role break the sequence: a change across them
     is not counted. The time is the sum of the intervals between consecutive counted states at
@@ -355,7 +356,7 @@ def switches(states, threshold, after=None, until=None):
     m &= (t >= after - EPS) if after is not None else True
     m &= (t <= until + EPS) if until is not None else True
     segment = np.cumsum(~m)[m]
-    mode = np.array([1 if x == TRACKING else -1 if x == AVOIDING else 0
+    mode = np.array([1 if x in (TRACKING, APPROACHING) else -1 if x == AVOIDING else 0
                      for x in states.mode], dtype=int)[m]
     w = np.asarray(states.w, dtype=float)[m]
     with np.errstate(invalid='ignore'):

@@ -34,15 +34,13 @@ of which rosbag may lose a few (the controller's publisher keeps one message per
 in bag order, each recorded command must be the replayed command of a later tick than the one
 before it, or an exact zero (the node's stop while not OK, or at shutdown).
 
-Role manager (``replay_role_manager``). Its node polls ``RoleManager`` on every /clock value it
-sees, with the heartbeats received so far (with the ticks of /team/poses it decides at each
-tick instead, from the heartbeats stamped before it: the same tables, some stamped up to a
-tick later, which the bags of bags/, recorded before the ticks, do not show); in lockstep
-(wall grace 0) the simulator lets time move on only once the heartbeats of a tick have been
-read. The replay polls at every multiple
-of the scenario's clock period (``sim.clock_period``, the runner's default 0.02 s) and at
-every heartbeat stamp, with every heartbeat stamped up to then, and compares the sequence of
-tables (epoch, slots, standby, mode) with the recorded ``/team/roles``. The team's start is
+Role manager (``replay_role_manager``). In ideal localization its node decides at each tick of
+``/team/poses`` (the recorded poses' stamps), from the heartbeats stamped before the tick, and
+polls its clock while simulated time is held (the start and the runner's events), with every
+heartbeat stamped up to then; in camera mode it polls its clock (the replay: at every multiple
+of the scenario's clock period, ``sim.clock_period``, the runner's default 0.02 s, and at every
+heartbeat stamp). The sequence of tables (epoch, slots, standby, mode) and their stamps are
+compared with the recorded ``/team/roles``. The team's start is
 decided from the robots' first heartbeats while time is held at 0, before rosbag has linked
 to every robot, so a bag seldom holds them all (``start_recorded``); without them the
 replayed manager starts the way a respawned one does (one failure timeout of listening, then
@@ -244,24 +242,37 @@ def compare_cmd_vel(rec, robot, ticks, tol):
 
 def replay_role_manager(rec, scn, factory=RoleManager):
     """The role tables a ``RoleManager`` (``factory``, its signature) makes from the recorded
-    heartbeats: [Table], stamped with the poll time that made each."""
+    heartbeats: [Table], stamped with the poll time that made each.
+
+    In ideal localization the node decides at each tick (``/team/poses``, whose stamps are the
+    recorded poses'), from the heartbeats stamped before it, and, while simulated time is held
+    (the start and the runner's events: ``held``), polls at the held instant with every
+    heartbeat stamped up to it. Otherwise (camera) it polls its clock: at every multiple of the
+    clock period and at every heartbeat stamp, with the heartbeats stamped up to then."""
     rm = scn.role_manager
     core = factory(scn.n_roles, scn.robots, scn.mode,
                    failure_timeout=float(rm.get('failure_timeout', 0.15)), wall_grace=0.0,
                    rotate_period=rotation_period(scn.rotate_period, scn.trajectory.get('period')))
-    period = float(scn.sim.get('clock_period', CLOCK_PERIOD))
-    t_end = max(b[0] for b in rec.beats)
-    polls = sorted({round(k * period, 9) for k in range(int(math.floor(t_end / period)) + 2)}
-                   | {b[0] for b in rec.beats})
     stamps = [b[0] for b in rec.beats]
+    t_end = max(stamps)
+    if scn.localization == 'ideal':
+        ticks = {p[0] for ps in rec.poses.values() for p in ps}
+        held = {0.0} | {e.t for e in scn.events}
+        # time held at an instant: first the tick's decision, then the polls while held
+        polls = [(t, tick) for t, _, tick in sorted([(t, 0, True) for t in ticks]
+                                                    + [(t, 1, False) for t in held])]
+    else:
+        period = float(scn.sim.get('clock_period', CLOCK_PERIOD))
+        polls = sorted((t, False) for t in {round(k * period, 9) for k in range(
+            int(math.floor(t_end / period)) + 2)} | set(stamps))
     out, i = [], 0
-    for now in polls:
+    for now, tick in polls:
         j = bisect.bisect_right(stamps, now + EPS)
         for t, r, role, epoch, health, _ in rec.beats[i:j]:
             core.detector.heartbeat(r, t, role, epoch, health, 0.0)
         i = j
         if core.started:
-            made = [tb for tb, _ in core.update(now, 1.0)]
+            made = [tb for tb, _ in core.update(now, 1.0, tick)]
         else:
             core.listen(now)
             made = [core.start(now)[0]] if core.should_start(now) else []
