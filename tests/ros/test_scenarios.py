@@ -35,7 +35,7 @@ FALLS_SHORT = {
     'e4_leader_failure': [r're-formed \(within 0.01 m\) [\d.]+ s after t=259 '],   # 22.8 s, goal 20
     'e4_camera_leader_failure': [r're-formed \(within 0.01 m\) [\d.]+ s after t=100 '],  # as above
     'e4_standby_six': [r're-formed \(within 0.01 m\) [\d.]+ s after t=80 '],       # 26.5 s, goal 20
-    'e4_leader_twice': [r're-formed \(within 0.01 m\) [\d.]+ s after t=60 '],      # 26.4 s, goal 20
+    'e4_leader_twice': [r're-formed \(within 0.01 m\) [\d.]+ s after t=60 '],      # 27.3 s, goal 20
     's7_lose_three': [r're-formed \(within 0.05 m\) [\d.]+ s after t=30 '],        # 16.3 s, goal 15
 }
 

@@ -32,7 +32,10 @@ PERIOD = 180.0
 def figures(monkeypatch):
     """The figures the plot functions close, kept open for the test, closed after it."""
     kept, close = [], plots.plt.close
-    monkeypatch.setattr(plots.plt, 'close', lambda fig=None: kept.append(fig))
+    # (close('all') is pyplot's own, when its backend is first set up: on a pytest-xdist
+    # worker that may happen inside the first plot)
+    monkeypatch.setattr(plots.plt, 'close',
+                        lambda fig=None: close(fig) if isinstance(fig, str) else kept.append(fig))
     yield kept
     for fig in kept:
         close(fig)
