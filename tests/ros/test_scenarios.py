@@ -145,9 +145,7 @@ def test_s4_leader_failure_and_recovery(s4_leader_failure):
     rep = report(out)
     tables = roles_in_bag(out / 'run.bag')
     seq = [slots for _, _, slots, _ in tables]
-    assert seq == [['robot0', 'robot1', 'robot2', 'robot3'],
-                   ['robot1', 'robot2', 'robot3', ''],
-                   ['robot1', 'robot2', 'robot3', 'robot0']]
+    assert seq == FAILURE_TABLES['leader_failure']
     epochs = [e for _, e, _, _ in tables]
     assert epochs == sorted(set(epochs))
     latency = rep['detection_latency_s']['kill robot0 at 259']
@@ -243,19 +241,25 @@ def run_failure_case(ros_env, out, name, role_tables, sim='true', localization='
     return rep
 
 
-S4_FAILURES = {
-    # scenario: the role tables in order (thesis section 4.3, docs/thesis_model.md section 5)
-    's4_fail_role1': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot2', 'robot3', '']],
-    's4_fail_role2': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot1', 'robot3', '']],
-    's4_fail_role3': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot1', 'robot2', '']],
-    's4_fail_2_1_0': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot1', 'robot3', ''],
-                      ['robot0', 'robot3', '', ''],
-                      ['robot3', '', '', '']],
+# the role tables in order of each failure case, S4 and E4 alike (thesis section 4.3,
+# docs/thesis_model.md section 5)
+FAILURE_TABLES = {
+    'leader_failure': [['robot0', 'robot1', 'robot2', 'robot3'],
+                       ['robot1', 'robot2', 'robot3', ''],
+                       ['robot1', 'robot2', 'robot3', 'robot0']],
+    'fail_role1': [['robot0', 'robot1', 'robot2', 'robot3'],
+                   ['robot0', 'robot2', 'robot3', '']],
+    'fail_role2': [['robot0', 'robot1', 'robot2', 'robot3'],
+                   ['robot0', 'robot1', 'robot3', '']],
+    'fail_role3': [['robot0', 'robot1', 'robot2', 'robot3'],
+                   ['robot0', 'robot1', 'robot2', '']],
+    'fail_2_1_0': [['robot0', 'robot1', 'robot2', 'robot3'],
+                   ['robot0', 'robot1', 'robot3', ''],
+                   ['robot0', 'robot3', '', ''],
+                   ['robot3', '', '', '']],
 }
+# (s4_leader_failure: its own tests above)
+S4_FAILURES = {'s4_' + k: v for k, v in FAILURE_TABLES.items() if k != 'leader_failure'}
 
 
 @pytest.mark.parametrize('name', sorted(S4_FAILURES))
@@ -270,22 +274,8 @@ def test_s4_failure_cases(ros_env, tmp_path, name):
     assert rep['contacts'] == 0 and rep['role_conflicts'] == []
 
 
-E4_FAILURES = {
-    # the e-puck2 profile on the r = 0.4 m circle, the square of 0.15 m
-    'e4_leader_failure': [['robot0', 'robot1', 'robot2', 'robot3'],
-                          ['robot1', 'robot2', 'robot3', ''],
-                          ['robot1', 'robot2', 'robot3', 'robot0']],
-    'e4_fail_role1': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot2', 'robot3', '']],
-    'e4_fail_role2': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot1', 'robot3', '']],
-    'e4_fail_role3': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot1', 'robot2', '']],
-    'e4_fail_2_1_0': [['robot0', 'robot1', 'robot2', 'robot3'],
-                      ['robot0', 'robot1', 'robot3', ''],
-                      ['robot0', 'robot3', '', ''],
-                      ['robot3', '', '', '']],
-}
+# the e-puck2 profile on the r = 0.4 m circle, the square of 0.15 m
+E4_FAILURES = {'e4_' + k: v for k, v in FAILURE_TABLES.items()}
 # (tests/data: e4_leader_failure in camera mode, its phases shortened)
 E4_FAILURES_DATA = {'e4_camera_leader_failure': E4_FAILURES['e4_leader_failure']}
 

@@ -14,6 +14,8 @@ Lengths [m], angles [rad]; no ROS.
 """
 import math
 
+from formation_control.trajectories import Circle
+
 PARK_CLEARANCE = 6.0   # [robot radii] between the formation's reach and the parking places
 PARK_SPACING = 3.0     # [robot radii] between neighbouring parking places
 
@@ -22,9 +24,9 @@ def circle_parking(trajectory, slots, radius, n):
     """The ``n`` default parking places (x, y, theta) for a circle ``trajectory``
     (trajectories.Circle) and ``slots`` (scenario.Slot list, role 1 first), robots of body
     radius ``radius``; None for another trajectory."""
-    center, r_path = getattr(trajectory, 'center', None), getattr(trajectory, 'radius', None)
-    if center is None or r_path is None or not hasattr(trajectory, 'alpha'):
+    if not isinstance(trajectory, Circle):
         return None
+    center, r_path = trajectory.center, trajectory.radius
     left = [s.l * math.sin(s.phi) for s in slots] or [0.0]
     reach_left, reach_right = max(0.0, max(left)), max(0.0, -min(left))
     ccw = trajectory.alpha > 0.0      # counter-clockwise: the robots' left is the inside

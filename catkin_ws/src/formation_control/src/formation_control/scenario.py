@@ -106,8 +106,9 @@ class Scenario:
         i = self.robots.index(robot)
         if i == 0:
             return (ref.x, ref.y, ref.theta)
-        if i > len(self.slots) and self.parking_place(robot) is not None:
-            return self.parking_place(robot)
+        place = self.parking_place(robot) if i > len(self.slots) else None
+        if place is not None:
+            return place
         if i <= len(self.slots):
             s = self.slots[i - 1]
         else:   # standby robots wait behind the formation, spaced by 3 Rr

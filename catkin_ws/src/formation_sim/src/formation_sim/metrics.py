@@ -135,7 +135,7 @@ class Timeline:
         # of some topics when it is stopped, and a held last position would look like an error.
         tracks = [run.ground_truth[r].t for r in robots if len(run.ground_truth[r].t) > 1]
         t0, t1 = max(t[0] for t in tracks), min(t[-1] for t in tracks)
-        dt = min(float(np.median(np.diff(t))) for t in tracks)
+        self.dt = dt = min(float(np.median(np.diff(t))) for t in tracks)   # [s] the grid's
         self.t = t0 + dt * np.arange(int(math.floor((t1 - t0) / dt + 1e-6)) + 1)
         n, k = len(self.t), len(robots)
         self.x, self.y, self.th = np.zeros((k, n)), np.zeros((k, n)), np.zeros((k, n))
@@ -369,8 +369,7 @@ def switches(states, threshold, after=None, until=None):
 
 def role_minutes(tl, i, mask):
     """Minutes at the instants ``mask`` of the Timeline at which robot ``i`` held a role."""
-    dt = float(np.median(np.diff(tl.t))) if len(tl.t) > 1 else 0.0
-    return float(np.count_nonzero((tl.role[i] >= 0) & mask)) * dt / 60.0
+    return float(np.count_nonzero((tl.role[i] >= 0) & mask)) * tl.dt / 60.0
 
 
 def commanded_speeds(t, states):
@@ -425,7 +424,6 @@ def longest_reverse(tl, v, err, distance):
     ``robot_tracking_errors``) exceeds ``distance``. Instants at which v or the distance was
     not measured neither lengthen nor break a stretch; an instant without a role, or forward,
     or near, breaks it. Its length is its instants times the grid's period."""
-    dt = float(np.median(np.diff(tl.t))) if len(tl.t) > 1 else 0.0
     has_role = tl.role >= 0
     measured = has_role & np.isfinite(v) & np.isfinite(err)
     with np.errstate(invalid='ignore'):
@@ -434,8 +432,8 @@ def longest_reverse(tl, v, err, distance):
     for i, r in enumerate(tl.robots):
         considered = measured[i] | ~has_role[i]
         start, n = _longest_true_run(bad[i, considered])
-        if n * dt > best.length:
-            best = Reverse(n * dt, r, float(tl.t[considered][start]), best.recorded)
+        if n * tl.dt > best.length:
+            best = Reverse(n * tl.dt, r, float(tl.t[considered][start]), best.recorded)
     return best
 
 
@@ -448,7 +446,8 @@ def targets(x, events, kind):
 
 
 def _window_text(x):
-    return '[%s, %s]' % (x.get('after'), x.get('until'))
+    """'[after, until]' of a window check, its missing ends as start / end."""
+    return '[%s, %s]' % (x.get('after', 'start'), x.get('until', 'end'))
 
 
 def _recorded_note(share, what):
@@ -458,10 +457,10 @@ def _recorded_note(share, what):
 
 
 def _span_text(x):
-    """'in [after, until]' of a window check, its missing ends as start / end."""
+    """'in [after, until]' of a window check (``_window_text``), 'over the run' without one."""
     if x.get('after') is None and x.get('until') is None:
         return 'over the run'
-    return 'in [%s, %s]' % (x.get('after', 'start'), x.get('until', 'end'))
+    return 'in ' + _window_text(x)
 
 
 def _needs(name, run, profile):

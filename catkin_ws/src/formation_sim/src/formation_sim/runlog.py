@@ -10,7 +10,7 @@ from typing import Dict, List
 import numpy as np
 
 from formation_control.angles import yaw_from_quaternion
-from formation_sim.bagio import read_messages, stamp
+from formation_sim.bagio import read_messages, stamp, topics
 from formation_sim.recording import SCENARIO_TOPIC, TRUTH_TOPIC
 
 
@@ -76,15 +76,20 @@ def _add_truth(rows, msg):
             rows[r].append(np.column_stack([t] + [c[:, j] for c in cols]))
 
 
-def run_topic(topic):
+def run_topic(topic, truth=False):
     """Whether ``run_from_messages`` reads ``topic``: the bag's other topics (/tf, /rosout,
-    cmd_vel, ...) are not deserialised, which was half of the report's time."""
-    return topic in TEAM_TOPICS or topic.strip('/').split('/', 1)[-1] in ROBOT_TOPICS
+    cmd_vel, ...) are not deserialised, which was half of the report's time; with ``truth``
+    (the bag has /sim/truth, which ``run_from_messages`` then takes) neither is the per-robot
+    ground_truth."""
+    name = topic.strip('/').split('/', 1)[-1]
+    return topic in TEAM_TOPICS or (name in ROBOT_TOPICS
+                                    and not (truth and name == 'ground_truth'))
 
 
 def load_run(bag_path, robots):
     """The ``Run`` of the bag at ``bag_path`` (``bagio.read_messages``) for ``robots``."""
-    return run_from_messages(read_messages(bag_path, run_topic), robots)
+    truth = TRUTH_TOPIC in topics(bag_path)
+    return run_from_messages(read_messages(bag_path, lambda t: run_topic(t, truth)), robots)
 
 
 def run_from_messages(messages, robots):
