@@ -28,16 +28,30 @@ def report(out):
 
 # Goals of issue 14 the team does not meet yet (README "Re-formation"): the scenario file keeps
 # the goal and the run reports it failed; the test lets exactly these checks fail (a pattern of
-# the check's text, with what the runs measured), and nothing else.
+# the check's text, its figure captured), and only while the figure stays within the ceiling:
+# the bound these cases had before issue 14 (S4 15 s, E4 60 s), for the new cases about 1.5x
+# what the runs measured. Nothing else may fail.
 FALLS_SHORT = {
-    's4_leader_failure': [r're-formed \(within 0.05 m\) [\d.]+ s after t=259 '],   # 11.6 s, goal 10
-    'e4_fail_role1': [r're-formed \(within 0.01 m\) [\d.]+ s after t=259 '],       # 13.9 s, goal 10
-    'e4_leader_failure': [r're-formed \(within 0.01 m\) [\d.]+ s after t=259 '],   # 22.8 s, goal 20
-    'e4_camera_leader_failure': [r're-formed \(within 0.01 m\) [\d.]+ s after t=100 '],  # as above
-    'e4_standby_six': [r're-formed \(within 0.01 m\) [\d.]+ s after t=80 '],       # 26.5 s, goal 20
-    'e4_leader_twice': [r're-formed \(within 0.01 m\) [\d.]+ s after t=60 '],      # 27.3 s, goal 20
-    's7_lose_three': [r're-formed \(within 0.05 m\) [\d.]+ s after t=30 '],        # 16.3 s, goal 15
+    # name: [(pattern, ceiling [s])]                                  measured, goal
+    's4_leader_failure': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=259 ', 15)],  # 11.6, 10
+    'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=259 ', 60)],      # 13.9, 10
+    'e4_leader_failure': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=259 ', 60)],  # 22.8, 20
+    'e4_camera_leader_failure': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=100 ',
+                                  60)],                                                # as above
+    'e4_standby_six': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=80 ', 40)],      # 26.5, 20
+    'e4_leader_twice': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=60 ', 40)],     # 27.3, 20
+    's7_lose_three': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=30 ', 25)],       # 16.3, 15
 }
+
+
+def tolerated(name, check):
+    """Whether the failed ``check`` of scenario ``name`` is one of FALLS_SHORT within its
+    ceiling."""
+    for pattern, ceiling in FALLS_SHORT.get(name, ()):
+        m = re.match(pattern, check)
+        if m and float(m.group(1)) <= ceiling:
+            return True
+    return False
 
 
 def assert_verdicts(res, out, name):
@@ -46,8 +60,7 @@ def assert_verdicts(res, out, name):
     name = os.path.basename(name)[:-len('.yaml')] if name.endswith('.yaml') else name
     assert os.path.exists(os.path.join(str(out), 'report.json')), res.stdout + res.stderr
     failed = [c['check'] for c in report(out)['checks'] if not c['ok']]
-    unexpected = [c for c in failed
-                  if not any(re.match(a, c) for a in FALLS_SHORT.get(name, ()))]
+    unexpected = [c for c in failed if not tolerated(name, c)]
     assert not unexpected, (unexpected, res.stdout[-3000:] + res.stderr[-3000:])
     assert res.returncode == (1 if failed else 0), res.stdout + res.stderr
 

@@ -19,7 +19,7 @@ expect:
   - {after: 60, until: 259, max_slot_error: 0.001}
   # (until the role manager drops robot3, <= 0.3 s, it is still on role 3, standing)
   - {after: 259.3, until: 300, max_slot_error: 0.001}
-  - {after: 259, reformed_within: 10, tolerance: 0.01}   # a follower's failure (issue 14)
+  - {after: 259, reformed_within: 1, tolerance: 0.01}    # nobody moves up: at once
   - {after: 259, detected_within: 0.3}      # robot3's failure noticed (the role table)
   - {always: {min_distance: profile, max_contacts: 0, max_reverse: 2}}   # 2 Rr + 1 cm = 0.08 m
 duration: 300
