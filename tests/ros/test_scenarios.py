@@ -120,8 +120,9 @@ def test_kill_and_launch_events_run_in_paused_time(ros_env, tmp_path):
     assert 20.0 - before.max() <= 0.06
     # back at t = 40 (time held while it started): heartbeats again from 40 s on
     assert after.min() >= 40.0 - 1e-6 and after.min() <= 40.1
-    # a killed robot stops where it is
-    xs = [x for t, x in gt if 20.6 <= t <= 39.9]
+    # a killed robot stops where it is, at once (its controller's stop on shutdown, applied
+    # before time runs on), not when the watchdog stops it 0.5 s later
+    xs = [x for t, x in gt if 20.0 <= t <= 39.9]
     assert max(xs) - min(xs) < 1e-9
     assert report(tmp_path)['passed']
 
@@ -170,6 +171,12 @@ def test_s4_leader_failure_and_recovery(s4_leader_failure):
     assert rep['reformation_time_s']['launch robot0 at 400'] <= 70.0
     tracking = [c for c in rep['checks'] if c['check'].startswith('max tracking error of robot1')]
     assert len(tracking) == 1 and tracking[0]['ok']
+    # the failed leader stops where it is at t = 259 (thesis section 4.3) in every run: a stop
+    # lost to a race let it coast on for the watchdog's 0.5 s, 7 cm, and moved every figure after
+    with rosbag.Bag(str(out / 'run.bag')) as bag:
+        xy = [(m.pose.pose.position.x, m.pose.pose.position.y) for _, m, _ in bag.read_messages(
+            ['/robot0/ground_truth']) if 259.0 <= m.header.stamp.to_sec() <= 399.9]
+    assert len(xy) > 1000 and np.ptp(np.array(xy), axis=0).max() < 1e-9
 
 
 def burn_cpus(n):

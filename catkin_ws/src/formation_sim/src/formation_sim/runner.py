@@ -148,6 +148,12 @@ class Runner:
         """Whether our /team/heartbeat subscription still has a link from the node at ``uri``."""
         return uri is not None and uri in {c.endpoint_id for c in self.beat_sub.impl.connections}
 
+    def commands_from(self, robot, uri):
+        """Whether robot's command subscriber (the simulator, in hil its driver) still has a
+        link from the node at ``uri``."""
+        sub = '/sim' if self.sim == 'true' else '/%s/epuck2_driver' % robot
+        return ('i', '/%s/mobile_base/cmd_vel' % robot, uri) in self.links(sub)
+
     def acting(self, robot, joined=False):
         """Whether robot is in the newest role table and its heartbeat acts on that epoch.
         A robot ``joined`` while time is held, with the ticks of /team/poses (ideal
@@ -328,6 +334,11 @@ class Runner:
                 # back in the link's own thread, before it drops the link)
                 self.wait(lambda: not self.hears_from(uri), 30,
                           'the heartbeat link of %s to close' % node)
+                # and its command link: the stop it sent on shutdown has been applied (the
+                # simulator, or in hil the driver, calls back before it drops the link), so the
+                # failed robot stops where it is in every run, not 0.5 s later by the watchdog
+                self.wait(lambda: not self.commands_from(e.target, uri), 30,
+                          'the command link of %s to close' % node)
                 with self.lock:
                     beat = self.beats.pop(e.target, None)
                 if beat is not None:
