@@ -33,13 +33,9 @@ def report(out):
 # what the runs measured. Nothing else may fail.
 FALLS_SHORT = {
     # name: [(pattern, ceiling [s])]                                  measured, goal
-    's4_leader_failure': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=259 ', 15)],  # 11.6, 10
+    's4_leader_failure': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=259 ', 15)],  # 12.2, 10
     'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=259 ', 60)],      # 13.9, 10
-    'e4_leader_failure': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=259 ', 60)],  # 22.8, 20
-    'e4_camera_leader_failure': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=100 ',
-                                  60)],                                                # as above
-    'e4_standby_six': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=80 ', 40)],      # 26.5, 20
-    'e4_leader_twice': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=60 ', 40)],     # 27.3, 20
+    'e4_standby_six': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=80 ', 40)],      # 24.3, 20
     's7_lose_three': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=30 ', 25)],       # 16.3, 15
 }
 
@@ -296,20 +292,20 @@ def test_s4_failure_cases(ros_env, tmp_path, name):
 
 # the e-puck2 profile on the r = 0.4 m circle, the square of 0.15 m
 E4_FAILURES = {'e4_' + k: v for k, v in FAILURE_TABLES.items()}
-# (tests/data: e4_leader_failure in camera mode, its phases shortened)
-E4_FAILURES_DATA = {'e4_camera_leader_failure': E4_FAILURES['e4_leader_failure']}
+# (tests/data: e4_leader_failure with its phases shortened, in hil and in camera mode)
+E4_FAILURES_DATA = {'e4_leader_failure_suite': E4_FAILURES['e4_leader_failure']}
 
 
 @pytest.mark.parametrize('name,sim,localization', [(n, 'true', '') for n in sorted(E4_FAILURES)]
-                         + [('e4_leader_failure', 'hil', ''),
-                            ('e4_camera_leader_failure', 'true', 'camera')])
+                         + [('e4_leader_failure_suite', 'hil', ''),
+                            ('e4_leader_failure_suite', 'true', 'camera')])
 def test_e4_failure_cases(ros_env, tmp_path, name, sim, localization):
     """E4 (e-puck2): the role-table sequence, detection within 0.3 s, the scenario's own
     expectations (re-formed within 1 cm of the slots, issue 14's bounds; its 1 mm slot and
     tracking bounds), nobody closer than 2 Rr + 1 cm, no contact, no conflict;
-    e4_leader_failure in hil too (every command through the robot's driver, TCP and its
-    firmware emulator) and in camera mode (the simulator renders the overhead camera,
-    /overhead_localization gives every pose)."""
+    e4_leader_failure with its phases shortened (tests/data) in hil too (every command
+    through the robot's driver, TCP and its firmware emulator) and in camera mode (the
+    simulator renders the overhead camera, /overhead_localization gives every pose)."""
     if name in E4_FAILURES_DATA:
         rep = run_failure_case(ros_env, tmp_path, os.path.join(DATA, name + '.yaml'),
                                E4_FAILURES_DATA[name], sim, localization)

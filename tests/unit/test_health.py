@@ -192,3 +192,24 @@ def test_while_time_runs_faster_than_real_time_a_late_status_needs_2_s_of_wall_s
     h.on_pose(30.0)
     wall[0] = 100.0 + hm.FAST_WALL_SILENCE + 0.01  # 20 s simulated, 2 s wall: silent
     assert h.check(30.0) == (hm.NO_DRIVER, 'driver/status silent for more than 0.50 s')
+
+
+def test_a_stall_of_simulated_time_does_not_hide_the_pace_of_the_run():
+    """S4 in the suite, the other worker busy: the lockstep stalled at t = 259.04 s after the
+    leader's kill, so robot2's last status (258.5 s) was 0.54 s old in simulated time and 0.7 s
+    in wall time, which looked like real time: NO_DRIVER, and the role manager took its role.
+    The run had gone 10x real time: the silence must last FAST_WALL_SILENCE wall seconds."""
+    wall = [100.0]
+    h = hm.Health(0.5, wall_clock=lambda: wall[0])
+    for k in range(2591):                         # 10x real time up to t = 259 s
+        t = 0.1 * k
+        wall[0] = 100.0 + t / 10.0
+        h.on_pose(t)
+        if t <= 258.5:
+            h.on_driver_status(t, DIAG_OK, 'connected')
+        assert h.check(t)[0] == hm.OK
+    wall[0] += 0.7                                # stalled: 0.04 s simulated in 0.7 s wall
+    h.on_pose(259.04)
+    assert h.check(259.04) == (hm.OK, '')
+    wall[0] = h.driver.heard_wall + hm.FAST_WALL_SILENCE + 0.01
+    assert h.check(259.04) == (hm.NO_DRIVER, 'driver/status silent for more than 0.50 s')

@@ -173,6 +173,24 @@ def test_a_stalled_robot_is_waited_for_past_the_timeout_while_its_node_is_alive(
     assert ls.active == {'a', 'b'}
 
 
+def test_a_robot_whose_link_closed_is_given_up_with_the_next_poses_not_after_a_stall():
+    """A killed controller's connection has closed when its next pose goes out: it owes no
+    answer (before, time stalled for the timeout first, and in that stall a team-mate's driver
+    status went 0.7 s of wall time unread)."""
+    ls = team('a', 'b', timeout=1.0)
+    poses(ls, 0.1, ('a', 'b'))
+    ls.on_command('a')
+    ls.on_command('b')
+    assert not ls.waiting(10.0)
+    ls.end_wait()
+    ls.on_poses('a', 0.2, True)
+    ls.on_poses('b', 0.2, False)              # b's link closed
+    assert ls.active == {'a'} and ls.awaiting == {'a'}
+    ls.on_command('a')
+    assert not ls.waiting(10.01, lambda name: name == 'a')
+    assert ls.end_wait() == (['b'], False)
+
+
 def test_a_stalled_role_manager_is_waited_for_and_a_dead_one_given_up():
     ls = team('a')
     ls.on_heard(['a'], [0.0])

@@ -74,10 +74,12 @@ def test_the_role_manager_reproduces_the_recorded_role_tables(recorded):
     got = replay.replay_role_manager(rec, scn)
     assert len(want) >= 2, (name, want)     # the start, and a failure or a rotation
     assert [t.key() for t in got] == [t.key() for t in want], name
-    # the start's stamp only when the bag holds what it was made from (replay module docstring)
-    first = 0 if replay.start_recorded(rec, scn.robots) else 1
-    assert ([t.stamp for t in got[first:]]
-            == pytest.approx([t.stamp for t in want[first:]], abs=1e-6)), name
+    # each stamp when the bag holds what it was decided from (replay module docstring): all
+    # but the start's and a relaunch's at most
+    known = replay.stamps_recorded(rec, want, scn.robots)
+    assert sum(known) >= len(want) - 2, (name, known)
+    assert ([g.stamp for g, k in zip(got, known) if k]
+            == pytest.approx([w.stamp for w, k in zip(want, known) if k], abs=1e-6)), name
 
 
 def test_each_bag_is_small_and_holds_its_scenario():

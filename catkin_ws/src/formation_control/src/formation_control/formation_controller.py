@@ -2,9 +2,11 @@
 
 Per tick (a new pose at time t):
 * role 0 (leader): the desired posture is the global, time-parametrised reference
-  ``trajectory.sample(t)`` (thesis section 3.3). A robot that takes over the lead keeps this
-  reference: it drives to where the reference is now (it may be behind it), and the avoidance
-  keeps it off the failed leader, which stays on the floor as an obstacle.
+  ``trajectory.sample(t)`` (thesis section 3.3). A robot that takes over the lead while a
+  failed robot stands on the reference follows, with the approach on, the transitional
+  reference of ``lead_transition`` (the reference shifted ahead to a clear point, slowed until
+  it merges); otherwise it drives to where the reference is now, and the avoidance keeps it off
+  the failed leader, which stays on the floor as an obstacle.
 * role k >= 1 (follower): the desired posture of slot k (eq. 3.6 - 3.11, ``posture``) built
   from the leader's filtered state (``/team/leader_state``), extrapolated to t along the
   leader's arc so that message latency does not bend the generated trajectory.
@@ -21,6 +23,7 @@ from typing import Optional
 
 from formation_control import approach as approach_mod
 from formation_control.kinematics import integrate_unicycle
+from formation_control.lead_transition import LeadTransition
 from formation_control.limit_cycle import LimitCycleAvoider
 from formation_control.posture import LeaderState, LeaderStateFilter, desired_posture
 from formation_control.safety import BRAKE_GAIN, STOP_GAP, guard
@@ -82,12 +85,16 @@ class FormationController:
             over['eps_c'] = 0.25 * over['delta']
         self.avoider = LimitCycleAvoider.for_profile(profile, **over)
         self.filter = LeaderStateFilter()
+        self.role = None            # the role of the previous tick
+        self.transition = None      # lead_transition.LeadTransition after a takeover
         self.stop_gap = float(g.get('stop_gap', STOP_GAP))
         self.brake_gain = float(g.get('brake_gain', BRAKE_GAIN))
 
     def desired(self, t, role, leader: Optional[LeaderState], leader_t=None):
         """The desired posture (a Reference) for ``role`` at t, or None to wait."""
         if role == 0:
+            if self.transition is not None and not self.transition.done(t):
+                return self.transition.sample(t)
             return self.trajectory.sample(t)
         if role < 1 or role > len(self.slots) or leader is None:
             return None
@@ -106,6 +113,7 @@ class FormationController:
         """One tick. pose (x, y, theta); leader: LeaderState stamped ``leader_t``;
         obstacles: limit_cycle.Obstacle list (static discs and the other robots); standby: the
         role table lists the robot on standby (it goes to its parking place)."""
+        self._take_over(t, role, obstacles)
         ref = self.desired(t, role, leader, leader_t)
         if ref is None and standby and role < 0 and self.parking is not None:
             return self.park(pose, obstacles)
@@ -126,6 +134,19 @@ class FormationController:
                 mode = approach_mod.MODE if share > 0.0 else mode
             out = Output(v, w, mode, ref, errors)
         return self._limit(pose, out, obstacles)
+
+    def _take_over(self, t, role, obstacles):
+        """On taking over the lead (role 0 after another role) with the approach on: the
+        transitional reference, clear of the failed robots by the avoidance's keep-out radius
+        (so that tracking it never engages the avoidance)."""
+        if role == 0 and self.role not in (None, 0) and self.approach is not None:
+            failed = [o for o in obstacles if o.kind == 'failed']
+            clearance = max((self.avoider.keep_out_radius(o) for o in failed), default=0.0)
+            self.transition = LeadTransition(self.trajectory, t, [(o.x, o.y) for o in failed],
+                                             clearance)
+        elif role != 0:
+            self.transition = None
+        self.role = role
 
     def _limit(self, pose, out, obstacles):
         """``out`` saturated at the wheel limit, keeping the curvature, and its speed bounded

@@ -19,7 +19,9 @@ the robot, and the role manager takes the role of a robot that reports anything 
   the status arrives on its own connection, outside the simulator's lockstep, so on a loaded
   computer running faster than real time its messages may be read late in simulated time
   without the driver having stopped; then (ROS time running faster than wall time) the silence
-  must last FAST_WALL_SILENCE wall seconds. On real robots (wall time) the two are the same.
+  must last FAST_WALL_SILENCE wall seconds (fast: over the silence, or over the run so far, so
+  that a stall of simulated time does not hide the pace). On real robots (wall time) the two
+  are the same.
 * Both at once: NO_DRIVER is reported (with a dead driver the robot cannot move whatever
   localization says, and the driver's message is the more useful reason).
 
@@ -86,6 +88,7 @@ class DriverWatchdog:
         self.wall_clock = wall_clock
         self.heard = None       # time [s] the last status arrived
         self.heard_wall = None  # wall time [s] it arrived
+        self.origin = None      # (ROS, wall) time [s] at the first check with time running
         self.level = DIAG_OK
         self.message = ''
 
@@ -103,13 +106,23 @@ class DriverWatchdog:
             return False
         if self.wall_clock is None:
             return True
-        wall = self.wall_clock() - self.heard_wall
-        allowed = max(self.timeout, FAST_WALL_SILENCE) if ros > FAST_RATIO * wall \
-            else self.timeout
+        wall_now = self.wall_clock()
+        wall = wall_now - self.heard_wall
+        allowed = max(self.timeout, FAST_WALL_SILENCE) if (
+            ros > FAST_RATIO * wall or self._fast(now, wall_now)) else self.timeout
         return wall > allowed
+
+    def _fast(self, now, wall_now):
+        """Whether ROS time has run faster than wall time (FAST_RATIO) since it first ran: a
+        stall of simulated time (the lockstep waiting for a slow or killed controller) makes
+        one silence look like real time; the whole run's pace does not."""
+        return self.origin is not None and \
+            now - self.origin[0] > FAST_RATIO * (wall_now - self.origin[1])
 
     def check(self, now):
         """The NO_DRIVER reason at time ``now`` [s], or '' while the driver is fine."""
+        if self.origin is None and now > 0.0 and self.wall_clock is not None:
+            self.origin = (now, self.wall_clock())
         if self.heard is None:
             return ''
         if self.heard == 0.0 and now > 0.0:

@@ -61,15 +61,20 @@ class Lockstep:
         self.active.add(robot)
         self.awaiting.discard(robot)
 
-    def on_poses(self, robot, stamp, connected=False):
+    def on_poses(self, robot, stamp, connected=None):
         """A pose of ``robot`` taken at simulated time ``stamp`` [s] goes out: an active robot
         owes an answer, and the role manager its heartbeat of that stamp.
         ``connected``: the robot's controller is linked (its commands reach the simulator), so
         it is active from its first pose on: otherwise time would run unchecked between the
         start and its first answer, and a controller slow to answer (a loaded computer) would
-        see its pose go stale."""
+        see its pose go stale. An active robot no longer linked (``connected`` False; None:
+        not known) is given up at once."""
         if self.enabled and connected:
             self.active.add(robot)
+        elif self.enabled and connected is not None and robot in self.active:
+            # its link has closed (a killed controller): given up now, not after a timeout's
+            # stall, in which nothing else moves
+            self._give_up([robot])
         if self.enabled and robot in self.active:
             self.awaiting.add(robot)
             self.heard_due[robot] = stamp

@@ -42,9 +42,11 @@ of the scenario's clock period, ``sim.clock_period``, the runner's default 0.02 
 heartbeat stamp). The sequence of tables (epoch, slots, standby, mode) and their stamps are
 compared with the recorded ``/team/roles``. The team's start is
 decided from the robots' first heartbeats while time is held at 0, before rosbag has linked
-to every robot, so a bag seldom holds them all (``start_recorded``); without them the
+to every robot, so a bag seldom holds them all (``stamps_recorded``); without them the
 replayed manager starts the way a respawned one does (one failure timeout of listening, then
-the table rebuilt from the heartbeats' roles and epochs): the same table, stamped later.
+the table rebuilt from the heartbeats' roles and epochs): the same table, stamped later. A
+relaunched robot is taken back while time is held, from heartbeats it sends before rosbag
+links to it: without them in the bag the replay takes it back at a later tick.
 """
 import bisect
 import math
@@ -280,12 +282,24 @@ def replay_role_manager(rec, scn, factory=RoleManager):
     return out
 
 
-def start_recorded(rec, robots):
-    """Whether the bag holds a fresh heartbeat (no role, epoch 0) of every one of ``robots``
-    up to the first role table: what the role manager started the team from."""
-    first = min(tb.stamp for tb in rec.tables)
-    fresh = {b[1] for b in rec.beats if b[0] <= first + EPS and b[2] < 0 and b[3] == 0}
-    return set(robots) <= fresh
+def stamps_recorded(rec, tables, robots):
+    """For each of ``tables`` (the recorded ones, in order): whether the bag holds what its
+    stamp was decided from, so that a replay can reproduce the stamp. The start: a fresh
+    heartbeat (no role, epoch 0) of every one of ``robots`` up to it. A later table that takes
+    robots in (a relaunch, decided while time is held): a heartbeat of each of them stamped
+    after the table before and up to this one; a relaunched node sends its first heartbeats
+    before rosbag has linked to it, so a bag may lack them. Other tables: True."""
+    out = []
+    for k, tb in enumerate(tables):
+        if k == 0:
+            fresh = {b[1] for b in rec.beats if b[0] <= tb.stamp + EPS and b[2] < 0 and b[3] == 0}
+            out.append(set(robots) <= fresh)
+            continue
+        prev = tables[k - 1]
+        added = (set(tb.slots) | set(tb.standby)) - (set(prev.slots) | set(prev.standby)) - {''}
+        heard = {b[1] for b in rec.beats if prev.stamp + EPS < b[0] <= tb.stamp + EPS}
+        out.append(added <= heard)
+    return out
 
 
 def recorded_tables(rec):

@@ -190,14 +190,14 @@ class Simulator:
                 tick.frame = [(i, float(p[0]), float(p[1]), float(p[2]))
                               for i, (name, p) in enumerate(zip(self.cfg.robots, self.world.pose))
                               if not t < self.sensor.dropped_until[name]]
-                self.lockstep.on_frame(t, self.cfg.robots, lambda r: self.alive is not None
-                                       and self.alive(r))
+                self.lockstep.on_frame(t, self.cfg.robots, lambda r: self.alive(r)
+                                       if self.alive else None)
         tick.team = self.cfg.ideal and (sample or bool(tick.poses))
         if tick.team:
             with self.lock:   # noted before the poses go out, so an answer cannot come first
                 for s in tick.poses:
                     self.lockstep.on_poses(s.robot, s.stamp,
-                                           self.alive is not None and self.alive(s.robot))
+                                           self.alive(s.robot) if self.alive else None)
                 tick.epoch = self.lockstep.on_tick(t)
         return tick
 

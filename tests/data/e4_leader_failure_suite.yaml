@@ -1,14 +1,14 @@
-# E4's leader failure (catkin_ws/src/formation_control/scenarios/e4_leader_failure.yaml) in
-# camera mode, its phases shortened for the suite (the camera's render and detection cost about
-# 5x the rest of a run): the leader killed at t = 100 s instead of after one lap, brought back
-# at 200 s; the same expectations at the same distances from the events.
-name: e4_camera_leader_failure
+# E4's leader failure (catkin_ws/src/formation_control/scenarios/e4_leader_failure.yaml) with
+# its phases shortened for the suite, which runs it in camera mode (the camera's render and
+# detection cost about 5x the rest of a run) and in hil: the leader killed at t = 100 s instead
+# of after one lap, brought back at 200 s; the same expectations at the same distances from the
+# events.
+name: e4_leader_failure_suite
 robots: [robot0, robot1, robot2, robot3]
 profile: epuck2
 formation: square_epuck
 trajectory: {type: circle, center: [0, 0], radius: 0.4, period: 180}
 mode: failover
-localization: camera
 controller: {delta: 0.05}      # as e4_leader_failure
 events:
   - {t: 100, kill: robot0}
