@@ -106,26 +106,35 @@ def test_poses_and_tf_stamped_with_the_image_and_a_report_after_them(node):
     assert 'calibrated from reference tags 583 584 585 586' in proc.output()
 
 
+def show_one_by_one(cam, frames, ks, first=0):
+    """The images of ``views(0.1 k)[first:]`` for k in ``ks``, at least 0.1 s apart, each
+    once the node has reported on the one before: it keeps the newest image only, and with the
+    other test worker rendering a camera scenario it lost some of a 10 Hz burst (17 of 20)."""
+    stamps = []
+    for k in ks:
+        n = len(frames.snapshot())
+        stamps.append(cam.publish(views(0.1 * k)[first:]).to_sec())
+        frames.wait_count(n + 1, WAIT)
+        time.sleep(0.1)
+    return stamps
+
+
 def test_a_covered_robot_goes_stale_then_is_found_again(node):
     _, cam = node
     frames = Recorder(NODE + '/frames', LocalizedFrame)
-    for k in range(10):
+    for k in range(10):                      # (the first images may come before the link)
         cam.publish(views(0.1 * k))
         time.sleep(0.1)
     frames.wait_count(8, WAIT)
     frames.clear()
-    for k in range(10, 30):                  # robot0 covered for 2 s
-        cam.publish(views(0.1 * k)[1:])
-        time.sleep(0.1)
-    frames.wait_count(18, WAIT)
-    seen = [('robot0' in f.robots, f.header.stamp.to_sec()) for f in frames.snapshot()]
-    t_cover = frames.snapshot()[0].header.stamp.to_sec()
+    covered = show_one_by_one(cam, frames, range(10, 30), first=1)   # robot0 covered, 2 s+
+    t_cover = covered[0]
+    seen = [('robot0' in f.robots, f.header.stamp.to_sec()) for f in frames.snapshot()
+            if f.header.stamp.to_sec() >= t_cover]        # (not a late report from before)
+    assert len(seen) == 20
     assert not any(s for s, t in seen if t > t_cover + 0.6), seen   # stale after 0.5 s
     frames.clear()
-    for k in range(30, 40):
-        cam.publish(views(0.1 * k))
-        time.sleep(0.1)
-    frames.wait_count(8, WAIT)
+    show_one_by_one(cam, frames, range(30, 40))
     assert 'robot0' in frames.snapshot()[-1].robots
 
 
