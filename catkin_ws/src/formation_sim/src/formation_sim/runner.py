@@ -266,10 +266,16 @@ class Runner:
         """Simulated time up to each event (done while time is paused), then to the end."""
         resume = rospy.ServiceProxy('/sim/resume', Empty)
         stops = [(e.t, e) for e in self.scn.events] + [(self.scn.duration, None)]
+        held = None        # the instant time is held at, after an event
         for t_stop, event in stops:
-            self.pause_pub.publish(Float64(t_stop))
-            resume()
-            self.progress_until(t_stop)
+            # events at one instant all happen while time is held there: a pause asked for the
+            # instant time already holds at was taken at once, and the resume after it let time
+            # run on past the next event for good (s7_lose_three, three kills at t = 30)
+            if held is None or t_stop > held + 1e-9:
+                self.pause_pub.publish(Float64(t_stop))
+                resume()
+                self.progress_until(t_stop)
+                held = t_stop
             if event is not None:
                 self.do_event(event)
 
