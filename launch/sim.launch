@@ -9,7 +9,7 @@
   <arg name="speedup" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="localization" default="ideal" doc="ideal (pose and TF published) | none"/>
   <arg name="initial_poses" default="{}" doc="YAML: {robot: {x, y, theta_deg}}"/>
-  <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages"/>
+  <arg name="clock_period" default="0.01" doc="simulated seconds between /clock messages (0: only with the simulator's outputs)"/>
   <arg name="start_paused" default="false"/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="formation_sim" type="sim" name="sim" output="screen" required="true">

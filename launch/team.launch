@@ -16,7 +16,7 @@
   <arg name="camera_pose" default="" doc="localization camera: the camera-pose YAML of `rosrun overhead_localization calibrate`; empty: calibrate from the scenario camera's reference tags"/>
   <arg name="rviz" default="false"/>
   <arg name="speedup" default="" doc="simulated seconds per wall second; 0 = as fast as possible; empty: the scenario's sim.speedup, else 1 (real time)"/>
-  <arg name="clock_period" default="" doc="simulated seconds between /clock messages; empty: the scenario's sim.clock_period, else 0.01"/>
+  <arg name="clock_period" default="" doc="simulated seconds between /clock messages (0: only with the simulator's outputs); empty: the scenario's sim.clock_period, else 0.01"/>
   <arg name="start_paused" default="false" doc="hold simulated time at 0 until /sim/resume"/>
   <arg name="role_manager" default="true" doc="false: static roles from the join order"/>
   <arg name="sync" default="true" doc="lockstep: simulated time waits for the controllers' answers and the role manager (no false failures when the computer cannot keep up with speedup; false: free-running clock)"/>

@@ -113,7 +113,7 @@ def test_initial_poses_from_yaml_or_a_mapping(scn):
     ({'sync': 'maybe'}, '~sync'), ({'bounds': [1, 2]}, '~bounds'),
     ({'initial_poses': '{robot0: {y: 1}}'}, '~initial_poses'),
     ({'initial_poses': '[1, 2]'}, '~initial_poses'), ({'initial_poses': '{a: [}'}, 'YAML'),
-    ({'profile': 'tank'}, 'tank')])
+    ({'profile': 'tank'}, 'tank'), ({'clock_period': -0.01}, '~clock_period')])
 def test_bad_values_are_refused_naming_the_parameter(given, words):
     with pytest.raises(ValueError, match=words):
         config(**given)
@@ -162,3 +162,14 @@ def test_hil_with_a_profile_the_emulators_cannot_speak_is_refused(scenario, give
 def test_hil_is_a_flag():
     with pytest.raises(ValueError, match='~hil: expected true or false'):
         config(sc.load('e4_leader_failure'), hil='sometimes')
+
+
+def test_the_runners_clock_period_only_with_the_outputs_in_ideal_localization_in_the_sim():
+    from formation_control import scenario as scenario_mod
+    from formation_sim.recording import CLOCK_PERIOD, runner_clock_period
+    s4 = scenario_mod.load('s4_nominal')
+    assert runner_clock_period(s4, 'true', '') == 0.0 == runner_clock_period(s4, 'true', 'ideal')
+    assert runner_clock_period(s4, 'true', 'camera') == CLOCK_PERIOD       # polled clocks
+    assert runner_clock_period(s4, 'hil', '') == CLOCK_PERIOD
+    s4.sim['clock_period'] = 0.05                                           # the scenario's
+    assert runner_clock_period(s4, 'true', '') == 0.05

@@ -28,6 +28,17 @@ def test_outputs_at_their_periods_of_simulated_time():
     assert ticks[0].poses[1].robot == 'robot1' and ticks[0].poses[1].stamp == ticks[0].t
 
 
+def test_clock_period_0_sends_clock_only_with_the_outputs():
+    sim = make(robots=2, clock_period=0)
+    ticks = run(sim, 1.0)
+    outputs = [t for t in ticks if t.ground_truth or t.driver_status or t.poses or t.contacts]
+    assert [t.t for t in ticks if t.clock] == [t.t for t in outputs]
+    assert 30 <= len(outputs) <= 34 < len(ticks)          # the 30 Hz poses, not every step
+    camera_free = run(make(robots=1, clock_period=0, localization='none', driver_status=False),
+                      0.5)
+    assert [t.ground_truth for t in camera_free] == [t.clock for t in camera_free]
+
+
 def test_no_poses_unless_ideal_and_no_status_when_drivers_publish_it():
     ticks = run(make(localization='none', driver_status=False), 0.5)
     assert not any(t.poses or t.driver_status for t in ticks)

@@ -11,16 +11,35 @@ unsubscribes the parameter as it shuts down, so nothing of it stays on the maste
 """
 import rospy
 import rospy.core
+import rospy.impl.simtime
+import rospy.rostime
 
 # The one parameter rospy itself subscribes (our nodes read their parameters uncached).
 ROSPY_CACHED_PARAMS = ('/rosout_disable_topics_generation',)
+_own_clock = False      # init_node(clock_source=True) with /use_sim_time: set_time keeps time
 
 
-def init_node(name, **kwargs):
+def init_node(name, clock_source=False, **kwargs):
     """``rospy.init_node(name, **kwargs)``, and unsubscribe rospy's cached parameters on
-    shutdown (before rospy unregisters the topics and services, which removes the node)."""
+    shutdown (before rospy unregisters the topics and services, which removes the node).
+    ``clock_source``: the node publishes /clock itself (the simulator) and keeps its own ROS
+    time with ``set_time``: rospy would subscribe it to its own /clock, a delivery to itself
+    per message, in the process that holds the whole team's time."""
+    global _own_clock
     rospy.init_node(name, **kwargs)
     rospy.on_shutdown(_leave_master)
+    sub = getattr(rospy.impl.simtime, '_clock_sub', None)    # set only with /use_sim_time
+    if clock_source and sub is not None:
+        sub.unregister()
+        rospy.impl.simtime._clock_sub = None
+        _own_clock = True
+
+
+def set_time(stamp):
+    """ROS time of a clock-source node (``init_node(clock_source=True)``), set as it publishes
+    ``stamp`` on /clock: what rospy's own /clock callback does."""
+    if _own_clock:
+        rospy.rostime._set_rostime(stamp)
 
 
 def _leave_master():

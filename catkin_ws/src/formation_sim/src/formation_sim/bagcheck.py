@@ -29,8 +29,8 @@ import yaml
 from formation_control import scenario as scenario_mod
 from formation_sim import metrics, report as report_mod
 from formation_sim.bagio import BagError, read_messages, topics as bag_topics
-from formation_sim.runlog import run_from_messages, run_topic
-from formation_sim.recording import SCENARIO_TOPIC, TEAM_TOPICS, TRUTH_TOPIC
+from formation_sim.runlog import load_run
+from formation_sim.recording import SCENARIO_TOPIC, TEAM_TOPICS
 
 MAX_GAPS_LISTED = 5     # the longest gaps of each robot named in the summary
 
@@ -100,8 +100,7 @@ def check(path, scenario=None, out=None):
         raise BagError('%s: no pose nor ground_truth of %s, robots of scenario %s. Fix: give '
                        'the scenario the team ran (SCENARIO=...), or record every robot\'s pose'
                        % (path, ' '.join(absent), scn.name))
-    truth = TRUTH_TOPIC in present
-    run = run_from_messages(read_messages(path, lambda t: run_topic(t, truth)), scn.robots)
+    run = load_run(path, scn.robots, present)
     has_gt = all(len(run.ground_truth[r].t) > 1 for r in scn.robots)
     if not has_gt:
         run.ground_truth = dict(run.poses)

@@ -20,9 +20,24 @@ CAMERA_TOPICS = ['/overhead_camera/image_raw', '/overhead_camera/camera_info']
 BAG_TOPICS = {'all': RECORDED_MINIMAL + ['/tf', '/rosout'], 'minimal': RECORDED_MINIMAL,
               'camera': RECORDED_MINIMAL + CAMERA_TOPICS}
 BAG_COMPRESSION = ('none', 'lz4', 'bz2')     # rosbag compress --lz4 / --bz2, after the run
-CLOCK_PERIOD = 0.02    # [s] the runner's /clock period unless --clock-period or sim.clock_period
+# [s] the runner's /clock period in camera mode and in hil, unless --clock-period or
+# sim.clock_period: the localization's and the drivers' timers and, in camera mode, the role
+# manager poll their clocks (replay.py polls at its multiples)
+CLOCK_PERIOD = 0.02
 # check_bag: without these a bag is not a run of the team (and per robot pose or ground_truth)
 TEAM_TOPICS = ['/team/roles', '/team/heartbeat']
+
+
+def runner_clock_period(scn, sim, localization):
+    """The runner's /clock period [s] for scenario ``scn`` run with ``sim`` ('true' | 'hil')
+    and ``localization`` ('' = the scenario's): the scenario's ``sim.clock_period``, else 0
+    (/clock only with the simulator's outputs) in ideal localization in the simulator, where
+    every node acts at the ticks of /team/poses and nothing observes the physics steps between
+    them (a /clock every 20 ms was about a tenth of the team's messages), else CLOCK_PERIOD."""
+    if 'clock_period' in scn.sim:
+        return float(scn.sim['clock_period'])
+    ideal = (localization or scn.localization or 'ideal') == 'ideal'
+    return 0.0 if ideal and sim == 'true' else CLOCK_PERIOD
 
 
 def bag_topics(which, robots):

@@ -254,7 +254,7 @@ def write_plots(out, a):
 def analyse(scn, bag, out, wall, live=None):
     """Report and plots of the run recorded in ``bag`` from scenario ``scn``: writes
     out/report.json and out/*.png; returns (report, plot paths). ``live``: ``Live`` or None."""
-    a = analyse_run(load_run(bag, scn.robots), scn)
+    a = analyse_run(load_run(bag, scn.robots, poses=False), scn)
     report = report_of(a, wall, live)
     with open(os.path.join(out, 'report.json'), 'w') as f:
         json.dump(report, f, indent=2)

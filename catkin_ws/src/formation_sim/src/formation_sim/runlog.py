@@ -76,20 +76,25 @@ def _add_truth(rows, msg):
             rows[r].append(np.column_stack([t] + [c[:, j] for c in cols]))
 
 
-def run_topic(topic, truth=False):
+def run_topic(topic, truth=False, poses=True):
     """Whether ``run_from_messages`` reads ``topic``: the bag's other topics (/tf, /rosout,
     cmd_vel, ...) are not deserialised, which was half of the report's time; with ``truth``
     (the bag has /sim/truth, which ``run_from_messages`` then takes) neither is the per-robot
-    ground_truth."""
+    ground_truth, and without ``poses`` neither are the per-robot poses."""
     name = topic.strip('/').split('/', 1)[-1]
     return topic in TEAM_TOPICS or (name in ROBOT_TOPICS
-                                    and not (truth and name == 'ground_truth'))
+                                    and not (truth and name == 'ground_truth')
+                                    and (poses or name != 'pose'))
 
 
-def load_run(bag_path, robots):
-    """The ``Run`` of the bag at ``bag_path`` (``bagio.read_messages``) for ``robots``."""
-    truth = TRUTH_TOPIC in topics(bag_path)
-    return run_from_messages(read_messages(bag_path, lambda t: run_topic(t, truth)), robots)
+def load_run(bag_path, robots, present=None, poses=True):
+    """The ``Run`` of the bag at ``bag_path`` (``bagio.read_messages``) for ``robots``.
+    ``present``: the bag's topics (``bagio.topics``) when the caller has them (else read
+    here: the bag's index once more); ``poses``: also each robot's localization
+    (``Run.poses``, which check_bag measures; the report reads ground truth only)."""
+    truth = TRUTH_TOPIC in (topics(bag_path) if present is None else present)
+    return run_from_messages(read_messages(bag_path, lambda t: run_topic(t, truth, poses)),
+                             robots)
 
 
 def run_from_messages(messages, robots):

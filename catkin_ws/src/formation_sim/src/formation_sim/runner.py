@@ -28,7 +28,7 @@ from formation_control import ros_node
 from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
 from formation_sim.msg import SimStats, TruthBatch
-from formation_sim.processes import free_port, stop_group
+from formation_sim.processes import free_port, interrupt_groups, stop_groups, wait_groups
 from formation_sim import recording
 from formation_sim.recording import BAG_COMPRESSION, BAG_TOPICS, SCENARIO_TOPIC, TRUTH_TOPIC
 from formation_sim.report import Live
@@ -106,9 +106,14 @@ class Runner:
         self.procs.append(p)
         return p
 
-    def shutdown(self):
-        for p in reversed(self.procs):
-            stop_group(p, 30)
+    def shutdown(self, meanwhile=lambda: None):
+        """Every process together, then the master (the others unregister from it as they
+        stop); ``meanwhile`` is called once they have been asked to stop."""
+        rest = [p for p in self.procs if p.name != 'master']
+        interrupt_groups(rest)
+        meanwhile()
+        wait_groups(rest, 30)
+        stop_groups([p for p in self.procs if p.name == 'master'], 30)
         self.procs = []
 
     def check_alive(self, what=None):
@@ -284,11 +289,10 @@ class Runner:
         # reached us it has reached the recorder, which writes all it received before it stops
         self.wait(lambda: self.truth_t >= self.scn.duration - 1e-6, 20,
                   'the last ground truth (/sim/truth) of the run')
-        for p in list(self.procs):
-            if p.name.startswith('rosbag'):
-                stop_group(p, 30)        # SIGINT: rosbag closes the bag properly
-        rospy.signal_shutdown('scenario done')
-        self.shutdown()
+        # then the recorder (SIGINT: rosbag closes the bag properly), the team and this node
+        # together: time is held, so what they still send (heartbeats while held, the
+        # controllers' stops) is no part of the run
+        self.shutdown(meanwhile=lambda: rospy.signal_shutdown('scenario done'))
         self.compress_bag()
 
     def compress_bag(self):

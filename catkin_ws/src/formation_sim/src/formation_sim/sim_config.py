@@ -18,7 +18,8 @@ Options (private parameters of /sim; lengths m, times s of simulated time unless
       needs a scenario) | none (ground truth only).
   speedup (float, 1.0): simulated seconds per wall second; 0 = as fast as possible.
   physics_rate (float, 100) [Hz]: physics steps per simulated second.
-  clock_period (float, 0.01): simulated seconds between /clock messages.
+  clock_period (float, 0.01): simulated seconds between /clock messages; 0: /clock only with
+      the outputs of a step (ground truth, poses, driver status, images, contacts).
   ground_truth_rate (float, 30), pose_rate (float, 30) [Hz of simulated time].
   cmd_timeout (float, 0.5): the per-robot command watchdog; watchdog (bool, true): false
       disables it (a fault option).
@@ -184,6 +185,10 @@ class SimConfig:
                 raise ValueError('~%s: must be positive, got %r' % (name, rate))
             return 1.0 / rate
 
+        clock_period = num('clock_period', 0.01)
+        if not clock_period >= 0:
+            raise ValueError('~clock_period: must be positive, or 0 for /clock with the '
+                             'outputs only; got %r' % clock_period)
         profile = get_profile(own('profile', scn.profile if scn else 'generic'))
         names = list(scn.robots) if scn else robot_names(own('robots', 4))
         localization = str(own('localization', scn.localization if scn else 'ideal')).strip()
@@ -212,7 +217,7 @@ class SimConfig:
             initial_poses=initial_poses(names, own('initial_poses', {}), scn, profile.radius),
             obstacles=[tuple(o) for o in (scn.obstacles if scn else [])],
             localization=localization, speedup=num('speedup', 1.0),
-            dt=period('physics_rate', 100.0), clock_period=num('clock_period', 0.01),
+            dt=period('physics_rate', 100.0), clock_period=clock_period,
             ground_truth_period=period('ground_truth_rate', 30.0),
             pose_period=period('pose_rate', 30.0),
             cmd_timeout=num('cmd_timeout', 0.5) if watchdog and not hil else None,

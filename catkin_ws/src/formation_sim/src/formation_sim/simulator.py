@@ -66,7 +66,9 @@ class Simulator:
             self.team_wait = TeamWait(cfg.robots, wall + cfg.wait_for_team)
         self._held_status_wall = wall
         self._due = [Periodic(p) for p in (cfg.ground_truth_period, DRIVER_STATUS_PERIOD,
-                                           cfg.pose_period, cfg.clock_period)]
+                                           cfg.pose_period)]
+        # clock_period 0: /clock only with a pass's outputs (nothing observes the steps between)
+        self._clock_due = Periodic(cfg.clock_period) if cfg.clock_period > 0 else None
         self._frame_due = Periodic(1.0 / cfg.camera.rate) if cfg.camera is not None else None
 
     # -- inputs, from any thread --------------------------------------------------------
@@ -178,7 +180,8 @@ class Simulator:
             self.pacer.run(wall, self.world.t)
             tick.contacts = self.world.step()
         tick.t = t = self.world.t
-        tick.ground_truth, status, sample, tick.clock = (d.due(t) for d in self._due)
+        tick.ground_truth, status, sample = (d.due(t) for d in self._due)
+        tick.clock = self._clock_due.due(t) if self._clock_due is not None else None
         tick.driver_status = status and self.cfg.driver_status
         tick.stats = tick.stats or bool(tick.contacts)
         if self.cfg.ideal:
@@ -199,6 +202,9 @@ class Simulator:
                     self.lockstep.on_poses(s.robot, s.stamp,
                                            self.alive(s.robot) if self.alive else None)
                 tick.epoch = self.lockstep.on_tick(t)
+        if tick.clock is None:
+            tick.clock = bool(tick.ground_truth or status or tick.poses or tick.contacts
+                              or tick.frame is not None)
         return tick
 
     def delay(self, t, wall):
