@@ -10,6 +10,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from rosgraph_msgs.msg import Log
+from std_msgs.msg import Float64
 from std_srvs.srv import Empty
 from tf2_msgs.msg import TFMessage
 
@@ -171,6 +172,29 @@ def test_pause_holds_simulated_time_and_resume_releases_it(ros):
     held = clock.snapshot()[-1].clock.to_sec()
     time.sleep(0.8)
     assert clock.snapshot()[-1].clock.to_sec() == held
+
+
+def test_stats_say_the_instant_time_will_be_held_at_until_it_is_held_there(ros):
+    """/sim/pause_at is taken on the subscriber's thread, /sim/resume on a service's: the
+    runner resumes only once /sim/stats carries the instant (a handshake, not a race)."""
+    start_sim(ros, robots=1, speedup=0, start_paused='true')
+    stats = Recorder('/sim/stats', SimStats)
+    stats.wait_count(1, 10)
+    assert math.isnan(stats.snapshot()[-1].pause_at)
+    pub = rospy.Publisher('/sim/pause_at', Float64, queue_size=1, latch=True)
+    try:
+        pub.publish(Float64(0.5))
+        wait_until(lambda: stats.snapshot()[-1].pause_at == 0.5, 10,
+                   what='the instant in the stats')
+        assert stats.snapshot()[-1].paused and stats.snapshot()[-1].sim_time == 0.0
+        rospy.ServiceProxy('/sim/resume', Empty)()
+        wait_until(lambda: stats.snapshot()[-1].paused and stats.snapshot()[-1].sim_time > 0,
+                   20, what='time held at 0.5 s')
+        last = stats.snapshot()[-1]
+        assert last.sim_time == pytest.approx(0.5) and math.isnan(last.pause_at)
+    finally:
+        pub.unregister()       # latched: the next test's simulator would take it up
+        stats.close()
 
 
 def test_freeze_and_drop_localization_faults(ros):

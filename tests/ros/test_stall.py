@@ -9,6 +9,8 @@ import xmlrpc.client
 import rosgraph
 import rosnode
 
+from diagnostic_msgs.msg import DiagnosticStatus
+
 from formation_control.msg import Heartbeat, RoleTable
 from harness import Recorder, wait_until
 
@@ -34,14 +36,24 @@ def test_a_stalled_controller_keeps_its_role_and_a_killed_one_is_detected(ros):
             'robot0', 'robot1', 'robot2', 'robot3']
         epoch = roles.snapshot()[-1].epoch
         pid = node_pid('/robot2/controller')
+        status = Recorder('/robot0/driver/status', DiagnosticStatus)
+        status.wait_count(1, 10)
         t_stop = sim_time(beats)
         os.kill(pid, signal.SIGSTOP)
         try:
-            time.sleep(2.0)            # the stall itself: 2 s of wall time
+            time.sleep(0.5)
+            status.clear()
+            time.sleep(1.5)            # the stall itself: 2 s of wall time
             stalled_for = sim_time(beats) - t_stop
+            during = len(status.snapshot())
         finally:
             os.kill(pid, signal.SIGCONT)
+            status.close()
         assert stalled_for < 0.2, stalled_for      # simulated time waited for the stalled robot
+        # and the others' driver status went on (every 0.2 s of wall time, as while paused):
+        # without it a 2 s stall looked like a silent driver to them, and robot0 reported
+        # NO_DRIVER as time ran on (a false failure, seen in a fresh-clone CI run)
+        assert during >= 5, during
         t_resume = sim_time(beats)
         wait_until(lambda: sim_time(beats) > t_resume + 10.0, 120,
                    what='10 s of simulated time after the stall')

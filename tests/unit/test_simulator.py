@@ -119,6 +119,18 @@ def test_lockstep_waits_for_the_answer_then_for_no_silent_robot():
     assert wall.now < 0.01
 
 
+def test_a_lockstep_wait_returns_at_until_still_owed_and_goes_on_at_the_next_call():
+    sim = make(robots=1, sync=True, sync_timeout=1.0)
+    sim.command('robot0', 0.0, 0.0)
+    sim.step(0.0)
+    wall = FakeWall()
+    assert sim.wait_for_answers(lambda: wall.now, wall.sleep, until=0.2) is None
+    assert wall.now == pytest.approx(0.2, abs=1e-3) and sim.lockstep.awaiting == {'robot0'}
+    wall.on_sleep = lambda now: now >= 0.3 and sim.command('robot0', 0.1, 0.0)
+    assert sim.wait_for_answers(lambda: wall.now, wall.sleep, until=0.4) == ([], False)
+    assert not sim.blocked()
+
+
 def test_lockstep_wait_ends_on_stop():
     sim = make(robots=1, sync=True)
     sim.command('robot0', 0.0, 0.0)

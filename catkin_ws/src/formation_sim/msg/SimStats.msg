@@ -5,6 +5,9 @@ float64 sim_time
 uint64 steps
 # Whether simulated time is held.
 bool paused
+# The instant [s] time is to be held at (/sim/pause_at), NaN when none: the runner resumes time
+# only once this says the simulator has it (else time could run past a close next event).
+float64 pause_at
 # Real-time factor over the last report interval (simulated s per wall s).
 float64 real_time_factor
 # The requested speed-up (0 = as fast as possible).

@@ -278,6 +278,12 @@ class Runner:
             # run on past the next event for good (s7_lose_three, three kills at t = 30)
             if held is None or t_stop > held + 1e-9:
                 self.pause_pub.publish(Float64(t_stop))
+                # resumed only once the simulator has the instant: the topic and the service
+                # reach it on two threads, and time resumed first could run past an event
+                # a few steps on
+                self.wait(lambda: self.stats is not None
+                          and abs(self.stats.pause_at - t_stop) < 1e-9, 30,
+                          'the simulator to take the pause at t = %g s' % t_stop)
                 resume()
                 self.progress_until(t_stop)
                 held = t_stop

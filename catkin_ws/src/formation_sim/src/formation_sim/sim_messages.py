@@ -120,10 +120,12 @@ def contact_msg(e):
     return Contact(kind=e.kind, a=e.a, b=e.b, distance=e.distance)
 
 
-def stats_msg(world, paused, real_time_factor, speedup):
-    """The formation_sim/SimStats of ``world`` (world.World) now."""
+def stats_msg(world, paused, real_time_factor, speedup, pause_at=None):
+    """The formation_sim/SimStats of ``world`` (world.World) now; ``pause_at``: the instant
+    time is to be held at, or None."""
     c = world.counts
     return SimStats(sim_time=world.t, steps=world.steps, paused=paused,
+                    pause_at=math.nan if pause_at is None else pause_at,
                     real_time_factor=real_time_factor, speedup=speedup,
                     robot_contacts=c['robot'], obstacle_contacts=c['obstacle'],
                     bounds_exits=c['bounds'], min_robot_distance=world.min_robot_distance,

@@ -132,14 +132,17 @@ class Simulator:
             return self.sensor.dropped_until[robot]
 
     # -- lockstep -----------------------------------------------------------------------
-    def wait_for_answers(self, clock, sleep=None, stop=lambda: False, poll=0.0002):
+    def wait_for_answers(self, clock, sleep=None, stop=lambda: False, poll=0.0002, until=None):
         """Hold until the answers to the last poses and the role manager's report are in, or
         ``cfg.sync_timeout`` passed on ``clock()`` [s wall] and who is late is gone (``alive``),
         or ``stop()``. Waits on the inputs (each answer and report wakes it, WAKE s at most),
         or with ``sleep`` polls every ``poll`` s. Returns (robots no longer waited for,
-        whether the role manager is no longer waited for)."""
+        whether the role manager is no longer waited for); None when answers are still owed
+        at wall time ``until`` (the wait goes on at the next call)."""
         with self.lock:
             while not stop() and self.lockstep.waiting(clock(), self.alive):
+                if until is not None and clock() >= until:
+                    return None
                 if sleep is None:
                     self.answered.wait(WAKE)
                 else:
