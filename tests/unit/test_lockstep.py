@@ -162,7 +162,7 @@ def test_a_stalled_robot_is_waited_for_past_the_timeout_while_its_node_is_alive(
     ls = team('a', 'b', 'c', timeout=1.0)
     poses(ls, 0.1, ('a', 'b', 'c'))
     ls.on_command('a')
-    alive = {'b': True, 'c': False}.get
+    alive = {'a': True, 'b': True, 'c': False}.get
     assert ls.waiting(10.0, alive)
     assert ls.waiting(12.0, alive)            # c given up, b (stalled) still waited for
     assert ls.active == {'a', 'b'} and ls.awaiting == {'b'}
@@ -189,6 +189,22 @@ def test_a_robot_whose_link_closed_is_given_up_with_the_next_poses_not_after_a_s
     ls.on_command('a')
     assert not ls.waiting(10.01, lambda name: name == 'a')
     assert ls.end_wait() == (['b'], False)
+
+
+def test_a_killed_robot_whose_last_answer_came_without_its_heartbeat_is_given_up():
+    """A controller killed while time runs: its stop on shutdown answers the tick, but its
+    heartbeat topic had closed first, so the role manager never hears it at that tick. Past the
+    timeout the robot whose link closed is given up, and the manager is no longer behind."""
+    ls = team('a', 'b', timeout=1.0)
+    ls.on_heard(['a', 'b'], [0.0, 0.0])
+    poses(ls, 0.1, ('a', 'b'))
+    ls.on_command('a')
+    ls.on_command('b')                        # b's stop, sent as it was killed
+    ls.on_heard(['a', 'b'], [0.1, 0.0])       # b's heartbeat of 0.1 never came
+    alive = {'a': True, 'b': False, '/team/role_manager': True}.get
+    assert ls.waiting(10.0, alive)            # within the timeout: waited for
+    assert not ls.waiting(11.0, alive)        # past it: b gone, the manager up to date
+    assert ls.end_wait() == (['b'], False) and ls.active == {'a'}
 
 
 def test_a_stalled_role_manager_is_waited_for_and_a_dead_one_given_up():

@@ -145,7 +145,11 @@ class Lockstep:
         if self.frame_due is not None and not alive(LOCALIZER):
             self.frame_due = None                 # no report, and no pose, is coming
             self.awaiting.clear()
-        gone = sorted(r for r in self.awaiting if not alive(r))
+        # every active robot whose link closed, answered or not: a controller killed while time
+        # runs sends its stop as it shuts down, which answers the tick whose heartbeat it never
+        # sent (its heartbeat topic closed first), and time then waited for the role manager
+        # to hear that heartbeat, for good (test_rviz, a controller killed at speedup 2)
+        gone = sorted(r for r in self.active if not alive(r))
         self._give_up(gone)
         if self.manager_behind() and not alive(MANAGER):
             self.manager_synced, self._manager_gone = False, True
