@@ -184,7 +184,6 @@ class Simulator:
             tick.contacts = self.world.step()
         tick.t = t = self.world.t
         tick.ground_truth, status, sample = (d.due(t) for d in self._due)
-        tick.clock = self._clock_due.due(t) if self._clock_due is not None else None
         tick.driver_status = status and self.cfg.driver_status
         tick.stats = tick.stats or bool(tick.contacts)
         if self.cfg.ideal:
@@ -205,9 +204,8 @@ class Simulator:
                     self.lockstep.on_poses(s.robot, s.stamp,
                                            self.alive(s.robot) if self.alive else None)
                 tick.epoch = self.lockstep.on_tick(t)
-        if tick.clock is None:
-            tick.clock = bool(tick.ground_truth or status or tick.poses or tick.contacts
-                              or tick.frame is not None)
+        tick.clock = self._clock_due.due(t) if self._clock_due is not None else bool(
+            tick.ground_truth or status or tick.poses or tick.contacts or tick.frame is not None)
         return tick
 
     def delay(self, t, wall):
