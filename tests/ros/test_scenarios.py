@@ -456,7 +456,9 @@ def test_freeze_and_drop_localization_events(ros_env, tmp_path):
     assert max(abs(x - frozen[0][0]) + abs(y - frozen[0][1]) for x, y in frozen) < 1e-9
     assert max(cmd[-50:]) > 0.05                   # while its controller still drives it
     no_pose = [t for t, h in health if h != 0]
-    assert no_pose and 30.4 <= min(no_pose) <= 30.7 and max(no_pose) <= 33.1, no_pose[:3]
+    # NO_POSE from the first tick past the 0.5 s pose timeout (ticks 1/30 s apart), on any
+    # load: the robot's heartbeat of each tick without its pose is waited for (lockstep)
+    assert no_pose and 30.5 < min(no_pose) <= 30.55 and max(no_pose) <= 33.1, no_pose[:3]
     assert report(tmp_path)['contacts'] == 0
 
 

@@ -90,6 +90,27 @@ def test_a_robot_sent_no_pose_owes_no_heartbeat():
     assert not ls.blocked()
 
 
+def test_with_ticks_a_robot_sent_no_pose_owes_its_heartbeat_of_the_tick():
+    """Its NO_POSE must reach the role manager at a fixed tick, not when its heartbeat thread
+    happens to run (a loaded machine moved the first NO_POSE of faults.yaml by 0.2 s)."""
+    ls = team('a', 'b')
+    ls.on_heard(['a', 'b'], [0.0, 0.0])
+    ls.on_poses('a', 0.2)                     # b's localization dropped: no pose of 0.2
+    ls.on_tick(0.2, ['a'])
+    ls.on_command('a')
+    ls.on_heard(['a', 'b'], [0.2, 0.0])
+    assert ls.manager_behind()                # b's heartbeat of 0.2 not read yet
+    ls.on_heard(['a', 'b'], [0.2, 0.2])
+    assert not ls.blocked()
+    ls.on_poses('a', 0.3)
+    ls.on_tick(0.3, ['a'])
+    ls.on_command('a')
+    ls.on_heard(['a', 'b'], [0.3, 0.2])
+    assert ls.waiting(0.0) and ls.waiting(0.9)
+    assert not ls.waiting(1.0, alive=lambda r: r != 'b')     # b killed meanwhile: given up
+    assert ls.end_wait() == (['b'], False)
+
+
 def test_with_ticks_the_role_manager_must_have_decided_at_the_tick():
     """README "Tick order": once the role manager reports ticks, time waits until it decided
     the roles at the tick just released; its epoch goes out with the next tick."""

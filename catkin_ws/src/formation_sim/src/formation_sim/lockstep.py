@@ -6,7 +6,8 @@ role manager's ``/team/role_manager/heard`` report (robot -> newest heartbeat st
 processed) covers each robot sent a pose up to that pose's stamp (a controller sends its
 heartbeat before its command, README "Tick order"). With the ticks of ``/team/poses``
 (``on_tick``) it also waits for the role manager to have decided the roles at the tick, once
-that manager reports ticks at all; the newest epoch it reported (``epoch``) goes out with the
+that manager reports ticks at all, and for the heartbeat of the tick's stamp from an active robot
+the tick carries no pose of; the newest epoch it reported (``epoch``) goes out with the
 next tick. A robot that has not answered
 ``timeout`` wall seconds after the start of a wait is given up (no longer waited for until it
 sends a command again) only when it is gone: with an ``alive`` test (the node: whether the
@@ -79,11 +80,16 @@ class Lockstep:
             self.awaiting.add(robot)
             self.heard_due[robot] = stamp
 
-    def on_tick(self, t):
-        """The tick ``t`` [s] goes out (``/team/poses``): the role manager decides at it.
-        Returns the epoch to send with it (``epoch``)."""
+    def on_tick(self, t, posed=()):
+        """The tick ``t`` [s] goes out (``/team/poses``, after ``on_poses`` for the robots
+        ``posed`` in it): the role manager decides at it. An active robot without a pose in it
+        (its localization lost) answers with its heartbeat alone, stamped t, so its watchdog's
+        NO_POSE reaches the role manager at a tick, not when its heartbeat thread happens to
+        run. Returns the epoch to send with the tick (``epoch``)."""
         if self.enabled:
             self.tick_due = t
+            for robot in self.active.difference(posed):
+                self.heard_due[robot] = t
         return self.epoch
 
     def on_frame(self, stamp, robots, connected):

@@ -203,7 +203,7 @@ class Simulator:
                 for s in tick.poses:
                     self.lockstep.on_poses(s.robot, s.stamp,
                                            self.alive(s.robot) if self.alive else None)
-                tick.epoch = self.lockstep.on_tick(t)
+                tick.epoch = self.lockstep.on_tick(t, [s.robot for s in tick.poses])
         tick.clock = self._clock_due.due(t) if self._clock_due is not None else bool(
             tick.ground_truth or status or tick.poses or tick.contacts or tick.frame is not None)
         return tick
