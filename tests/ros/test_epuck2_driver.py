@@ -21,6 +21,7 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt8MultiArray
 from tf2_msgs.msg import TFMessage
 
@@ -406,6 +407,25 @@ def test_driver_started_before_the_robot_links_when_it_appears(driver, emulators
     wait_until(level_is(status, DiagnosticStatus.OK), WAIT, what='status OK once it listens')
     odom.wait_count(5, WAIT, 'odom from the stream')
     assert emu.commands()
+
+
+def test_status_goes_on_while_ros_time_is_held(driver, emulator, status):
+    """hil: ROS time held (the runner's events, lockstep waiting for a stalled node) does not
+    silence the status, which is due every STATUS_PERIOD of ROS time: its controller saw the
+    driver silent for seconds of wall time and reported NO_DRIVER once time ran on."""
+    rospy.set_param('/use_sim_time', True)
+    clock = rospy.Publisher('/clock', Clock, queue_size=1, latch=True)
+    try:
+        clock.publish(Clock(rospy.Time(5.0)))     # held there for the whole test
+        proc = start_linked(driver, emulator)
+        wait_until(level_is(status, DiagnosticStatus.OK), START, what='status OK')
+        status.clear()
+        status.wait_count(5, WAIT, 'status while ROS time is held at 5 s')
+        assert proc.alive(), died(proc)
+        assert latest(status).level == DiagnosticStatus.OK
+    finally:
+        clock.unregister()
+        rospy.delete_param('/use_sim_time')
 
 
 # -- 6. a misbehaving peer --------------------------------------------------------------------
