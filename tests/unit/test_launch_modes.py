@@ -3,7 +3,8 @@ which choices stop the launch with a fix."""
 import pytest
 import yaml
 
-from formation_control.launch_modes import LaunchModeError, Modes, driver_params, resolve_modes
+from formation_control.launch_modes import (LaunchModeError, Modes, driver_params,
+                                            localization_mode, resolve_modes)
 from formation_control.profiles import get_profile
 from formation_control.roster import load_roster
 
@@ -24,6 +25,13 @@ def test_the_default_runs_the_simulator_with_the_scenarios_localization():
 def test_an_empty_localization_argument_never_overrides_the_scenario():
     assert resolve_modes('true', '', 'camera', installed=everything).localization == 'camera'
     assert resolve_modes('true', 'ideal', 'camera', installed=everything).localization == 'ideal'
+
+
+def test_the_localization_is_the_arguments_else_the_scenarios_else_ideal():
+    """One resolution for the launch, the runner, the controllers and the runner's clock."""
+    assert localization_mode('camera', 'ideal') == 'camera'
+    assert localization_mode('', 'camera') == 'camera'
+    assert localization_mode('', '') == localization_mode('', None) == 'ideal'
 
 
 def test_hil_simulates_through_drivers_and_real_robots_run_on_wall_time():

@@ -49,6 +49,12 @@ def _installed(package):
         return False
 
 
+def localization_mode(localization, scenario_localization):
+    """The localization a run uses: the argument ``localization`` unless it is '' (then the
+    scenario's), 'ideal' when neither says."""
+    return str(localization or scenario_localization or 'ideal').strip()
+
+
 def resolve_modes(sim, localization, scenario_localization, source='the scenario',
                   installed=_installed):
     """The modes a launch runs: ``sim`` as given (true | hil | false, any case), localization
@@ -58,7 +64,7 @@ def resolve_modes(sim, localization, scenario_localization, source='the scenario
     sim = str(sim).strip().lower()
     if sim not in SIM_CHOICES:
         raise LaunchModeError('sim:=%s: unknown. Fix: use one of %s' % (sim, '|'.join(SIM_CHOICES)))
-    loc = str(localization or scenario_localization or 'ideal').strip()
+    loc = localization_mode(localization, scenario_localization)
     if loc not in LOCALIZATION_CHOICES:
         raise LaunchModeError('localization:=%s: unknown. Fix: use ideal or camera' % loc)
     if sim == 'false' and loc == 'ideal':

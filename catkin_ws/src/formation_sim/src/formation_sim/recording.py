@@ -7,6 +7,8 @@ pose and mobile_base/cmd_vel, /team/roles, /team/heartbeat, /team/leader_state, 
 leaves out /tf and /rosout (rviz, logs), which nothing reads back: what the report, check_bag
 and the replay tests read (``report``, ``bagcheck``, ``replay``).
 """
+from formation_control.launch_modes import localization_mode
+
 SCENARIO_TOPIC = '/run/scenario'   # std_msgs/String, latched by the runner: the scenario file
 TRUTH_TOPIC = '/sim/truth'        # formation_sim/TruthBatch: the verdicts' ground truth, lossless
 # (/overhead_localization/frames: which robots the camera saw in each image, camera mode)
@@ -36,7 +38,7 @@ def runner_clock_period(scn, sim, localization):
     them (a /clock every 20 ms was about a tenth of the team's messages), else CLOCK_PERIOD."""
     if 'clock_period' in scn.sim:
         return float(scn.sim['clock_period'])
-    ideal = (localization or scn.localization or 'ideal') == 'ideal'
+    ideal = localization_mode(localization, scn.localization) == 'ideal'
     return 0.0 if ideal and sim == 'true' else CLOCK_PERIOD
 
 

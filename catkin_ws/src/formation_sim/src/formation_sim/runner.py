@@ -25,6 +25,7 @@ from std_msgs.msg import Float64, String
 from std_srvs.srv import Empty
 
 from formation_control import ros_node
+from formation_control.launch_modes import localization_mode
 from formation_control.msg import Heartbeat, RoleTable
 from formation_control.paths import PACKAGE_DIR
 from formation_sim.msg import SimStats, TruthBatch
@@ -80,6 +81,7 @@ class Runner:
         self.scn, self.out, self.quiet, self.sim = scn, out, quiet, sim
         self.bag_topics, self.bag_compression = bag_topics, bag_compression
         self.localization = localization   # ideal | camera | '' (the scenario's)
+        self.camera = localization_mode(localization, scn.localization) == 'camera'
         self.speedup, self.clock_period = speedup, clock_period
         self.procs = []
         self.env = dict(os.environ)
@@ -169,8 +171,7 @@ class Runner:
             return False
         with self.lock:
             beat = self.beats.get(robot)
-        ticks = (self.localization or self.scn.localization or 'ideal') == 'ideal'
-        return beat is not None and (beat[1].epoch == t.epoch or joined and ticks)
+        return beat is not None and (beat[1].epoch == t.epoch or joined and not self.camera)
 
     @staticmethod
     def links(node):
@@ -197,9 +198,8 @@ class Runner:
         the ticks of /team/poses, so their own links no longer imply it. Asked of the
         publishers (rospy lists a subscriber once its handshake is done; rosbag's own bus info
         lists a link before, and a bag missed the first poses)."""
-        camera = (self.localization or self.scn.localization) == 'camera'
-        sim = {(d, t, p) for d, t, p in self.links('/sim')}
-        loc = {(d, t, p) for d, t, p in self.links('/overhead_localization')} if camera else sim
+        sim = self.links('/sim')
+        loc = self.links('/overhead_localization') if self.camera else sim
         return ('o', TRUTH_TOPIC, '/recorder') in sim and all(
             ('o', '/%s/ground_truth' % r, '/recorder') in sim
             and ('o', '/%s/pose' % r, '/recorder') in loc for r in self.scn.robots)
