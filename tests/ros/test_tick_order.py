@@ -1,7 +1,8 @@
 """The tick order (README "Tick order") through a real controller node: what a follower commands
 at each tick does not depend on the order in which that tick's inputs reach it. The test feeds
-robot1 of s4_nominal (a follower) its pose and the leader's state in an adversarial order
-(its pose of tick k before the leader's state of tick k-1, which it must wait for), and checks
+robot1 of s4_nominal (a follower) the camera's poses (the leader's, then its own) and the
+leader's state in an adversarial order (its pose of tick k before the leader's state of tick
+k-1, which it must wait for, as the leader had its pose of k-1), and checks
 every command against the ROS-free RobotController fed the same messages in the order of the
 protocol. Wall-clock time (no simulator); the stamps are the instants of publication. The pose
 topics (localization camera); the ticks of /team/poses bring every pose at once, and the same
@@ -33,31 +34,41 @@ def leader_at(k):
     return Leader(4.0 * math.cos(a), 4.0 * math.sin(a), a + math.pi / 2, 0.14, 0.035)
 
 
+def leader_pose(k):
+    """The leader's pose at tick k, where its state puts it."""
+    s = leader_at(k)
+    return s.x, s.y, s.theta
+
+
 def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ros):
     node = ros.start(['rosrun', 'formation_control', 'controller', '__ns:=/' + ROBOT,
                       '_scenario:=s4_nominal', '_robot:=' + ROBOT, '_input_wait:=2.0',
                       '_localization:=camera'],
                      'controller_tick_order')
     pose_pub = rospy.Publisher('/%s/pose' % ROBOT, PoseStamped, queue_size=10)
+    leader_pose_pub = rospy.Publisher('/%s/pose' % LEADER, PoseStamped, queue_size=10)
     ls_pub = rospy.Publisher('/team/leader_state', LeaderState, queue_size=10)
     roles = rospy.Publisher('/team/roles', RoleTable, queue_size=1, latch=True)
     # each tick's command, stamped with its pose (the heartbeat loop's stops are not ticks)
     states = Recorder('/%s/controller/state' % ROBOT, ControllerState)
     try:
-        wait_until(lambda: pose_pub.get_num_connections() and ls_pub.get_num_connections(), 30,
+        wait_until(lambda: pose_pub.get_num_connections() and ls_pub.get_num_connections()
+                   and leader_pose_pub.get_num_connections(), 30,
                    what='the controller to subscribe')
         table = RoleTable(epoch=1, slots=SLOTS, standby=[])
         table.header.stamp = rospy.Time.now()
         roles.publish(table)
         time.sleep(0.5)                          # the table is in before the first tick
 
-        def pose(stamp):
-            m = PoseStamped()
-            m.header.frame_id, m.header.stamp = 'world', stamp
-            m.pose.position.x, m.pose.position.y = POSE[0], POSE[1]
-            m.pose.orientation.z = math.sin(POSE[2] / 2)
-            m.pose.orientation.w = math.cos(POSE[2] / 2)
-            pose_pub.publish(m)
+        def pose(stamp, k):
+            """The camera's poses of tick k: the leader's (it leads on it), then ours."""
+            for pub, (x, y, theta) in ((leader_pose_pub, leader_pose(k)), (pose_pub, POSE)):
+                m = PoseStamped()
+                m.header.frame_id, m.header.stamp = 'world', stamp
+                m.pose.position.x, m.pose.position.y = x, y
+                m.pose.orientation.z = math.sin(theta / 2)
+                m.pose.orientation.w = math.cos(theta / 2)
+                pub.publish(m)
 
         def state(stamp, s):
             m = LeaderState(robot=LEADER, epoch=1, x=s.x, y=s.y, theta=s.theta, v=s.v, w=s.w,
@@ -84,7 +95,7 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
                 if what == 'late':
                     time.sleep(LATE)
                 if what == 'pose':
-                    pose(stamps[j])
+                    pose(stamps[j], j)
                 else:
                     state(stamps[j], leader_at(j))
                 time.sleep(0.02)
@@ -99,13 +110,14 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
         core.on_roles(CoreTable(epoch=1, slots=tuple(SLOTS), standby=()))
         want = []
         for k, t in enumerate(stamps):
+            core.on_other_pose(LEADER, *leader_pose(k)[:2], t.to_sec())
             want.append(core.on_pose(t.to_sec(), POSE).cmd)
             core.on_leader_state(LEADER, t.to_sec(), leader_at(k))
         assert want[0] == (0.0, 0.0) and any(v != 0.0 for v, _ in want[1:]), want
         for k, (g, w) in enumerate(zip(got, want)):
             assert abs(g[0] - w[0]) < 1e-9 and abs(g[1] - w[1]) < 1e-9, (k, got, want)
     finally:
-        for p in (pose_pub, ls_pub, roles):
+        for p in (pose_pub, leader_pose_pub, ls_pub, roles):
             p.unregister()
         states.close()
     assert 'Traceback' not in node.output(), node.output()

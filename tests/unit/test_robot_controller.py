@@ -178,18 +178,24 @@ def test_heartbeats_go_on_in_wall_time_while_time_is_held_after_a_pose_ahead_of_
 def test_a_follower_waits_for_the_state_its_leader_owes_and_not_for_a_failed_one():
     """Lockstep tick order: the leader sends its state of tick k-1 before its command, so at
     tick k the follower waits for it (it may still sit in another socket) unless the leader
-    went silent; the wait ends as soon as the state is in."""
+    went silent; the wait ends as soon as the state is in. (The camera sees the leader at
+    every tick: its pose of the tick is in before the wait.)"""
     state = LeaderState(4.0, 0.0, math.pi / 2, 0.14, 0.035)
     rc = make('robot1')
     rc.on_roles(TABLE)
-    rc.on_leader_state('robot0', 1.0, state)
-    rc.on_pose(1.0, (3.0, -1.0, math.pi / 2))
-    rc.on_leader_state('robot0', 1.05, state)
-    rc.on_pose(1.05, (3.0, -1.0, math.pi / 2))
+
+    def seen(t):                    # the leader's pose of tick t
+        rc.on_other_pose('robot0', 4.0, 0.0, t)
+    for t in (1.0, 1.05):
+        rc.on_leader_state('robot0', t, state)
+        seen(t)
+        rc.on_pose(t, (3.0, -1.0, math.pi / 2))
     # tick 1.1: the state of 1.05 is here, nothing owed
+    seen(1.1)
     assert rc.wait_for_inputs(1.1, 0.0) == []
     rc.on_pose(1.1, (3.0, -1.0, math.pi / 2))
     # tick 1.15: the leader owes its state of 1.1; it comes 50 ms later from another thread
+    seen(1.15)
     threading.Timer(0.05, rc.on_leader_state, ('robot0', 1.1, state)).start()
     t0 = time.monotonic()
     assert rc.wait_for_inputs(1.15, 5.0) == []
@@ -197,11 +203,42 @@ def test_a_follower_waits_for_the_state_its_leader_owes_and_not_for_a_failed_one
     tick = rc.on_pose(1.15, (3.0, -1.0, math.pi / 2))
     assert tick.out.mode == 'approaching'
     # tick 1.2: the leader failed after 1.1: its state of 1.15 never comes; the wait gives up
+    seen(1.2)
     assert rc.wait_for_inputs(1.2, 0.05) == ['leader']
     rc.on_pose(1.2, (3.0, -1.0, math.pi / 2))
     # and from tick 1.25 on nothing is owed any more: no wait
+    seen(1.25)
     t0 = time.monotonic()
     assert rc.wait_for_inputs(1.25, 5.0) == [] and time.monotonic() - t0 < 1.0
+
+
+def test_an_input_is_waited_for_while_its_sender_is_linked_and_not_once_its_link_closed():
+    """The sender's link decides, not a wall-time bound (issue 10): a linked leader whose
+    state comes later than ``timeout`` (a loaded computer) is waited for; a killed one (its
+    link closed) not at all."""
+    state = LeaderState(4.0, 0.0, math.pi / 2, 0.14, 0.035)
+    rc = make('robot1')
+    rc.on_roles(TABLE)
+    for t in (1.0, 1.05, 1.1):
+        rc.on_tick(t, (3.0, -1.0, math.pi / 2), [('robot0', 4.0, 0.0, t)], 1)
+        if t < 1.1:
+            rc.on_leader_state('robot0', t, state)
+    asked = []
+
+    def up(item, leader):
+        asked.append((item, leader))
+        return True
+    # tick 1.15: the state of 1.1 comes 0.3 s later, its sender linked all along
+    threading.Timer(0.3, rc.on_leader_state, ('robot0', 1.1, state)).start()
+    t0 = time.monotonic()
+    assert rc.wait_for_inputs(1.15, 0.05, others=False, linked=up) == []
+    assert time.monotonic() - t0 > 0.25 and asked[0] == ('leader', 'robot0')
+    rc.on_tick(1.15, (3.0, -1.0, math.pi / 2), [('robot0', 4.0, 0.0, 1.15)], 1)
+    # tick 1.2: the state of 1.15 is owed, the leader's link has closed: no wait
+    t0 = time.monotonic()
+    assert rc.wait_for_inputs(1.2, 5.0, others=False,
+                              linked=lambda item, leader: False) == ['leader']
+    assert time.monotonic() - t0 < 1.0
 
 
 def test_a_tick_waits_for_the_other_robots_poses_of_the_same_tick():

@@ -194,6 +194,19 @@ def test_a_late_older_state_does_not_replace_a_newer_one():
     assert v.leader_state(before=2.0) == (STATE, 1.1)
 
 
+def test_no_state_is_owed_of_a_tick_that_carried_no_pose_of_the_leader():
+    """The leader acts on its pose only: a tick without it (localization lost, the camera
+    missed it) has no state of it to wait for."""
+    v = view()
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    v.on_pose('robot0', 0.0, 0.0, 1.0)
+    v.on_leader_state('robot0', 1.0, STATE)
+    v.on_pose('robot0', 0.0, 0.0, 1.1)
+    assert v.owed(1.2, 1.1, 1.0, others=False) == ['leader']     # it had its pose at 1.1
+    v.on_leader_state('robot0', 1.1, STATE)
+    assert v.owed(1.3, 1.2, 1.1, others=False) == []             # the tick of 1.2 had none
+
+
 def test_a_tick_is_owed_the_leaders_previous_state_and_the_others_poses_of_regular_senders():
     v = view()                                         # robot2
     v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
@@ -207,7 +220,9 @@ def test_a_tick_is_owed_the_leaders_previous_state_and_the_others_poses_of_regul
     v.on_pose('robot1', 0.0, 0.0, 1.1)
     v.on_pose('robot3', 0.0, 0.0, 1.1)
     assert v.owed(1.1, 1.0, 0.9) == []
-    # tick 1.2: the leader led at 1.0, so it owes its state of 1.1
+    # tick 1.2: the leader led at 1.0 and had its pose at 1.1, so it owes its state of 1.1
+    for t in (1.1, 1.2):
+        v.on_pose('robot0', 0.0, 0.0, t)
     v.on_pose('robot1', 0.0, 0.0, 1.2)
     v.on_pose('robot3', 0.0, 0.0, 1.2)
     assert v.owed(1.2, 1.1, 1.0) == ['leader']

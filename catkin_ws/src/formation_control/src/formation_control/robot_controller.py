@@ -20,6 +20,7 @@ tick waits for an owed leader state). Times s, lengths m, angles rad.
 """
 import math
 import threading
+import time
 from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
@@ -55,6 +56,10 @@ class Tick:
             f.update(cycle_x=o.cycle.center[0], cycle_y=o.cycle.center[1], cycle_rc=o.cycle.rc,
                      cycle_s=o.cycle.s)
         return f
+
+
+LINK_POLL = 0.02    # [s wall] how often a wait for an input looks at its sender's link
+LINKED_WAIT = 10.0  # [s wall] the longest wait for an input whose sender is linked
 
 
 class RobotController:
@@ -109,17 +114,30 @@ class RobotController:
             self.view.on_pose(robot, x, y, t)
             self.lock.notify_all()
 
-    def wait_for_inputs(self, t, timeout, others=True, epoch=-1):
-        """Before the tick of the pose stamped t, in lockstep: wait up to ``timeout`` [s wall]
-        for what the tick is owed (``TeamView.owed``: in lockstep each is on its way once time
-        moved on; the leader sends its state before its command, the role manager its table
-        before the report that releases the tick). Returns what never came (a failed sender;
-        the tick goes on without it), [] when all did."""
+    def wait_for_inputs(self, t, timeout, others=True, epoch=-1, linked=None):
+        """Before the tick of the pose stamped t, in lockstep: wait for what the tick is owed
+        (``TeamView.owed``: in lockstep each is on its way once time moved on; the leader
+        sends its state before its command, the role manager its table before the report
+        that releases the tick). ``linked(item, leader)``: whether the sender of an owed item
+        ('roles', 'leader' with the leader's name, a robot's pose) is linked to us: True, it
+        is waited for as long as it stays linked (a loaded computer delays it; a stalled
+        sender's link stays open), up to LINKED_WAIT; False, not at all (a killed sender's
+        link has closed); None (not known, or no ``linked``), for ``timeout`` [s wall].
+        Returns what never came (the tick goes on without it), [] when all did."""
         def owed():
             return self.view.owed(t, self.stamps[1], self.stamps[0], others, epoch)
+        start = time.monotonic()
         with self.lock:
-            self.lock.wait_for(lambda: not owed(), timeout)
-            return owed()
+            while True:
+                missing = owed()
+                if not missing:
+                    return []
+                age = time.monotonic() - start
+                up = [linked(m, self.view.leader_robot()) if linked else None for m in missing]
+                if not any(u is None and age < timeout or u is True and age < LINKED_WAIT
+                           for u in up):
+                    return missing
+                self.lock.wait(LINK_POLL if linked else timeout - age)
 
     def act_on(self, epoch):
         """A tick of /team/poses without our pose (localization lost): no command, but the role

@@ -42,6 +42,15 @@ def set_time(stamp):
         rospy.rostime._set_rostime(stamp)
 
 
+def publisher_linked(sub, node):
+    """Whether node ``node`` (its name, e.g. '/robot0/controller') publishes to our subscriber
+    ``sub`` over a link that is up (rospy's own connection list: a killed node's link closes,
+    a stalled one's stays open)."""
+    impl = sub.impl
+    return impl is not None and any(c.callerid_pub == node and not c.done
+                                    for c in list(impl.connections or ()))
+
+
 def _leave_master():
     master = rospy.get_master().target
     for key in ROSPY_CACHED_PARAMS:

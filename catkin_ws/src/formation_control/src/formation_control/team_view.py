@@ -36,6 +36,7 @@ from formation_control.limit_cycle import Obstacle
 
 NO_ROLE = -1     # the role of a robot that acts on none (Heartbeat.role)
 HISTORY = 8      # stamped inputs kept per robot: the newest before a tick is among them
+STAMP_EPS = 1e-6  # [s] the same tick's stamps, compared across float64 messages
 
 
 class TeamView:
@@ -137,7 +138,8 @@ class TeamView:
     def owed(self, t, previous, earlier, others=True, epoch=-1):
         """What a tick at pose stamp t [s] still lacks, given our two previous pose stamps
         ``previous`` and ``earlier`` (None before them): the current leader's state of the
-        previous tick when we follow and it sent one of the tick before ('leader'), with
+        previous tick when we follow, it sent one of the tick before and we have its pose of
+        the previous tick ('leader'), with
         ``others`` each other robot's pose of this tick when it sent one of the previous
         ('robot3'; a tick of /team/poses brings them all), and the role table of ``epoch``
         when we have none so new ('roles'). A list."""
@@ -149,8 +151,13 @@ class TeamView:
             owed += [r for r, poses in self.others.items()
                      if previous <= max(p[0] for p in poses) < t]
         if self.role_epoch()[0] >= 1 and earlier is not None:
-            stamps = [e[0] for e in self.leader.get(self.leader_robot(), ())]
-            if stamps and earlier <= max(stamps) < previous:
+            leader = self.leader_robot()
+            stamps = [e[0] for e in self.leader.get(leader, ())]
+            # the leader sends its state of a tick only when it had its pose of the tick: none
+            # is owed of a tick without it (its localization lost, the camera missed it),
+            # whose poses were all in before this tick (its message, or waited for)
+            if stamps and earlier <= max(stamps) < previous and any(
+                    abs(p[0] - previous) <= STAMP_EPS for p in self.others.get(leader, ())):
                 owed.append('leader')
         return owed
 
