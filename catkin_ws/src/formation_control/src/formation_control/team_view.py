@@ -33,10 +33,10 @@ import math
 from collections import deque
 
 from formation_control.limit_cycle import Obstacle
+from formation_control.membership import STAMP_EPS
 
 NO_ROLE = -1     # the role of a robot that acts on none (Heartbeat.role)
 HISTORY = 8      # stamped inputs kept per robot: the newest before a tick is among them
-STAMP_EPS = 1e-6  # [s] the same tick's stamps, compared across float64 messages
 
 
 class TeamView:

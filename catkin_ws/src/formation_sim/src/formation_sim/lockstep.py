@@ -33,7 +33,8 @@ The callers serialise the calls (the simulator holds its lock).
 """
 import math
 
-TICK_EPS = 1e-6     # [s] stamps compared across float64 messages
+from formation_control.membership import STAMP_EPS
+
 MANAGER = '/team/role_manager'   # the name ``alive`` is asked about for the role manager
 LOCALIZER = '/overhead_localization'   # ... and for the localization (camera mode)
 
@@ -126,9 +127,9 @@ class Lockstep:
         if not self.manager_synced:
             return False
         if (self.tick_due is not None and self.manager_tick >= 0.0
-                and self.manager_tick < self.tick_due - TICK_EPS):
+                and self.manager_tick < self.tick_due - STAMP_EPS):
             return True
-        return any(self.heard.get(r, -math.inf) < self.heard_due[r] - TICK_EPS
+        return any(self.heard.get(r, -math.inf) < self.heard_due[r] - STAMP_EPS
                    for r in self.active if r in self.heard_due)
 
     def blocked(self):
