@@ -28,6 +28,7 @@ HEARD_EVERY = 0.2    # [s of wall time] resend the heard report this often even 
 ROTATE_SLACK = 1e-9  # [s] float rounding of the clock must not postpone a rotation by a poll
 TICK_GAP = 0.25      # [s wall] without a tick: time is held, the role manager polls its clock
 HISTORY = 8          # beats of distinct stamps kept per robot: a tick's window holds a few
+NODE = '/team/role_manager'   # the role manager's node (team.launch): /team/roles comes from it
 STAMP_EPS = 1e-6     # [s] two stamps of one tick, through float64 messages (the tick protocol's)
 
 Beat = namedtuple('Beat', 'stamp role epoch health arrived')

@@ -33,9 +33,10 @@ The callers serialise the calls (the simulator holds its lock).
 """
 import math
 
+from formation_control import membership
 from formation_control.membership import STAMP_EPS
 
-MANAGER = '/team/role_manager'   # the name ``alive`` is asked about for the role manager
+MANAGER = membership.NODE   # the name ``alive`` is asked about for the role manager
 LOCALIZER = '/overhead_localization'   # ... and for the localization (camera mode)
 
 
