@@ -207,6 +207,21 @@ def test_no_state_is_owed_of_a_tick_that_carried_no_pose_of_the_leader():
     assert v.owed(1.3, 1.2, 1.1, others=False) == []             # the tick of 1.2 had none
 
 
+def test_a_non_finite_pose_of_another_robot_is_no_pose():
+    """A localization that lost a robot and sent NaN: no NaN obstacle, and no state owed of a
+    tick the leader had no finite pose of (it acts on none: RobotController.on_pose), which a
+    linked leader would otherwise make the follower wait for, LINKED_WAIT long."""
+    v = view()
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    v.on_pose('robot0', 0.0, 0.0, 1.0)
+    v.on_leader_state('robot0', 1.0, STATE)
+    v.on_pose('robot0', float('nan'), 0.0, 1.1)
+    v.on_pose('robot3', 0.5, float('inf'), 1.1)
+    assert v.owed(1.2, 1.1, 1.0, others=False) == []
+    assert [(o.name, o.x, o.y) for o in v.obstacles() if o.name.startswith('robot')] == [
+        ('robot0', 0.0, 0.0)]
+
+
 def test_a_tick_is_owed_the_leaders_previous_state_and_the_others_poses_of_regular_senders():
     v = view()                                         # robot2
     v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))

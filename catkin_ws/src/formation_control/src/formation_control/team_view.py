@@ -100,8 +100,10 @@ class TeamView:
             self.leader.setdefault(robot, deque(maxlen=HISTORY)).append((t, state))
 
     def on_pose(self, robot, x, y, t):
-        """Another robot's position [m], stamped t [s]."""
-        if robot != self.name:
+        """Another robot's position [m], stamped t [s]; a non-finite one is no pose (a
+        localization that lost the robot: it would make a NaN obstacle, and no leader state
+        is owed of a tick the leader had no pose of)."""
+        if robot != self.name and math.isfinite(x) and math.isfinite(y) and math.isfinite(t):
             self.others.setdefault(robot, deque(maxlen=HISTORY)).append((t, x, y))
 
     # -- outputs --------------------------------------------------------------------------
