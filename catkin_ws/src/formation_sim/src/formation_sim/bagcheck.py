@@ -100,7 +100,7 @@ def check(path, scenario=None, out=None):
         raise BagError('%s: no pose nor ground_truth of %s, robots of scenario %s. Fix: give '
                        'the scenario the team ran (SCENARIO=...), or record every robot\'s pose'
                        % (path, ' '.join(absent), scn.name))
-    run = load_run(path, scn.robots, present)
+    run = load_run(path, scn.robots)
     has_gt = all(len(run.ground_truth[r].t) > 1 for r in scn.robots)
     if not has_gt:
         run.ground_truth = dict(run.poses)

@@ -49,31 +49,48 @@ def _open(reader, path):
                        'first)' % (path, e)) from e
 
 
-def topics(path):
-    """{topic: (message type, e.g. 'formation_control/RoleTable', message count)}."""
-    reader = _reader(path)
-    _open(reader, path)
-    try:
+class Bag:
+    """One bag opened once (a context manager): its topics and its messages from one read of
+    its index, which is most of the time a bag takes to open (a second open cost the report
+    about 0.8 s of its 7 s on an S4 run's 90 MB bag)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.reader = _reader(path)
+        _open(self.reader, path)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.reader.close()
+
+    def topics(self):
+        """{topic: (message type, e.g. 'formation_control/RoleTable', message count)}."""
         out = {}
-        for c in reader.connections:
+        for c in self.reader.connections:
             kind = c.msgtype.replace('/msg/', '/')
             n = out.get(c.topic, (kind, 0))[1] + c.msgcount
             out[c.topic] = (kind, n)
         return out
-    finally:
-        reader.close()
+
+    def messages(self, wanted=None):
+        """(topic, message, bag time [s]) of every message in bag-time order, or only of the
+        topics for which ``wanted(topic)`` is true."""
+        conns = [c for c in self.reader.connections if wanted is None or wanted(c.topic)]
+        if not conns:
+            return          # (rosbags reads every connection when given none)
+        for c, t, raw in self.reader.messages(connections=conns):
+            yield c.topic, self.reader.deserialize(raw, c.msgtype), t * 1e-9
+
+
+def topics(path):
+    """``Bag.topics`` of the bag at ``path``."""
+    with Bag(path) as bag:
+        return bag.topics()
 
 
 def read_messages(path, wanted=None):
-    """(topic, message, bag time [s]) of every message of ``path`` in bag-time order, or only
-    of the topics for which ``wanted(topic)`` is true."""
-    reader = _reader(path)
-    _open(reader, path)
-    try:
-        conns = [c for c in reader.connections if wanted is None or wanted(c.topic)]
-        if not conns:
-            return          # (rosbags reads every connection when given none)
-        for c, t, raw in reader.messages(connections=conns):
-            yield c.topic, reader.deserialize(raw, c.msgtype), t * 1e-9
-    finally:
-        reader.close()
+    """``Bag.messages`` of the bag at ``path`` (opened at the first message asked for)."""
+    with Bag(path) as bag:
+        yield from bag.messages(wanted)

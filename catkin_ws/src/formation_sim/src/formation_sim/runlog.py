@@ -10,7 +10,7 @@ from typing import Dict, List
 import numpy as np
 
 from formation_control.angles import yaw_from_quaternion
-from formation_sim.bagio import read_messages, stamp, topics
+from formation_sim.bagio import Bag, stamp
 from formation_sim.recording import SCENARIO_TOPIC, TRUTH_TOPIC
 
 
@@ -87,14 +87,13 @@ def run_topic(topic, truth=False, poses=True):
                                     and (poses or name != 'pose'))
 
 
-def load_run(bag_path, robots, present=None, poses=True):
-    """The ``Run`` of the bag at ``bag_path`` (``bagio.read_messages``) for ``robots``.
-    ``present``: the bag's topics (``bagio.topics``) when the caller has them (else read
-    here: the bag's index once more); ``poses``: also each robot's localization
-    (``Run.poses``, which check_bag measures; the report reads ground truth only)."""
-    truth = TRUTH_TOPIC in (topics(bag_path) if present is None else present)
-    return run_from_messages(read_messages(bag_path, lambda t: run_topic(t, truth, poses)),
-                             robots)
+def load_run(bag_path, robots, poses=True):
+    """The ``Run`` of the bag at ``bag_path`` (``bagio.Bag``, opened once) for ``robots``;
+    ``poses``: also each robot's localization (``Run.poses``, which check_bag measures; the
+    report reads ground truth only)."""
+    with Bag(bag_path) as bag:
+        truth = TRUTH_TOPIC in bag.topics()
+        return run_from_messages(bag.messages(lambda t: run_topic(t, truth, poses)), robots)
 
 
 def run_from_messages(messages, robots):
