@@ -28,8 +28,8 @@ import yaml
 
 from formation_control import scenario as scenario_mod
 from formation_sim import metrics, report as report_mod
-from formation_sim.bagio import BagError, read_messages, topics as bag_topics
-from formation_sim.runlog import load_run
+from formation_sim.bagio import Bag, BagError, read_messages
+from formation_sim.runlog import run_of
 from formation_sim.recording import SCENARIO_TOPIC, TEAM_TOPICS
 
 MAX_GAPS_LISTED = 5     # the longest gaps of each robot named in the summary
@@ -82,25 +82,26 @@ def localization_gaps(track, bound=None):
 def check(path, scenario=None, out=None):
     """Check the bag at ``path``: writes out/check_bag.json and the plots when ``out`` is
     given; returns ``Checked``."""
-    present = bag_topics(path)
-    missing = [t for t in TEAM_TOPICS if t not in present]
-    scn = load_scenario(path, present, scenario)
-    robots = team_topics_present(present, scn.robots)
-    if missing or not robots:
-        raise BagError(
-            '%s: not a recorded run of the team: it has no %s (it holds %s). Fix: record the '
-            'team\'s topics: rosbag record %s and, per robot, pose, ground_truth (simulator), '
-            'mobile_base/cmd_vel and controller/state (README "Recorded runs"), or use '
-            'run_scenario --bag-topics minimal' % (
-                path, ', '.join(missing + ([] if robots else ['/<robot>/pose for any of %s'
-                                                              % ' '.join(scn.robots)])),
-                ', '.join(sorted(present)) or 'no topic', ' '.join(TEAM_TOPICS)))
-    absent = [r for r in scn.robots if r not in robots]
-    if absent:
-        raise BagError('%s: no pose nor ground_truth of %s, robots of scenario %s. Fix: give '
-                       'the scenario the team ran (SCENARIO=...), or record every robot\'s pose'
-                       % (path, ' '.join(absent), scn.name))
-    run = load_run(path, scn.robots)
+    with Bag(path) as bag:      # its index read once for the topics and the run
+        present = bag.topics()
+        missing = [t for t in TEAM_TOPICS if t not in present]
+        scn = load_scenario(path, present, scenario)
+        robots = team_topics_present(present, scn.robots)
+        if missing or not robots:
+            raise BagError(
+                '%s: not a recorded run of the team: it has no %s (it holds %s). Fix: record the '
+                'team\'s topics: rosbag record %s and, per robot, pose, ground_truth (simulator), '
+                'mobile_base/cmd_vel and controller/state (README "Recorded runs"), or use '
+                'run_scenario --bag-topics minimal' % (
+                    path, ', '.join(missing + ([] if robots else ['/<robot>/pose for any of %s'
+                                                                  % ' '.join(scn.robots)])),
+                    ', '.join(sorted(present)) or 'no topic', ' '.join(TEAM_TOPICS)))
+        absent = [r for r in scn.robots if r not in robots]
+        if absent:
+            raise BagError('%s: no pose nor ground_truth of %s, robots of scenario %s. Fix: give '
+                           'the scenario the team ran (SCENARIO=...), or record every robot\'s pose'
+                           % (path, ' '.join(absent), scn.name))
+        run = run_of(bag, scn.robots)
     has_gt = all(len(run.ground_truth[r].t) > 1 for r in scn.robots)
     if not has_gt:
         run.ground_truth = dict(run.poses)

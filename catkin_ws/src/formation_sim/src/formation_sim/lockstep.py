@@ -33,10 +33,9 @@ The callers serialise the calls (the simulator holds its lock).
 """
 import math
 
-from formation_control import membership
-from formation_control.membership import STAMP_EPS
+from formation_control.membership import NODE, STAMP_EPS
 
-MANAGER = membership.NODE   # the name ``alive`` is asked about for the role manager
+MANAGER = NODE   # the name ``alive`` is asked about for the role manager
 LOCALIZER = '/overhead_localization'   # ... and for the localization (camera mode)
 
 

@@ -88,12 +88,17 @@ def run_topic(topic, truth=False, poses=True):
 
 
 def load_run(bag_path, robots, poses=True):
-    """The ``Run`` of the bag at ``bag_path`` (``bagio.Bag``, opened once) for ``robots``;
-    ``poses``: also each robot's localization (``Run.poses``, which check_bag measures; the
-    report reads ground truth only)."""
+    """``run_of`` the bag at ``bag_path``, opened for it."""
     with Bag(bag_path) as bag:
-        truth = TRUTH_TOPIC in bag.topics()
-        return run_from_messages(bag.messages(lambda t: run_topic(t, truth, poses)), robots)
+        return run_of(bag, robots, poses)
+
+
+def run_of(bag, robots, poses=True):
+    """The ``Run`` of the open ``bag`` (``bagio.Bag``) for ``robots``; ``poses``: also each
+    robot's localization (``Run.poses``, which check_bag measures; the report reads ground
+    truth only)."""
+    truth = TRUTH_TOPIC in bag.topics()
+    return run_from_messages(bag.messages(lambda t: run_topic(t, truth, poses)), robots)
 
 
 def run_from_messages(messages, robots):
