@@ -189,14 +189,20 @@ def test_bad_parameters_stop_the_node_with_the_fix(ros, params, words):
 
 def test_an_image_it_cannot_read_is_named_and_still_answered(node):
     """An encoding the node does not read: a warning naming it and the fix, no pose, and the
-    image's report all the same (the simulator's lockstep waits for it)."""
+    image's report all the same (the simulator's lockstep waits for it). The image is sent
+    until a report comes: a subscriber counts its link before the TCP connection is made
+    (rospy's create_transport), so a single image's report can go out before the link."""
     proc, cam = node
     frames = Recorder(NODE + '/frames', LocalizedFrame)
-    wait_until(lambda: frames.sub.get_num_connections() > 0, WAIT, what='frames link')
-    m = Image(height=4, width=4, encoding='16UC1', step=8, data=bytes(32))
-    m.header.stamp = rospy.Time.now()
-    cam.pub.publish(m)
-    frames.wait_count(1, WAIT)
-    assert frames.snapshot()[0].robots == [] and frames.snapshot()[0].header.stamp == m.header.stamp
+    stamps = set()
+    deadline = time.monotonic() + WAIT
+    while not frames.snapshot() and time.monotonic() < deadline:
+        m = Image(height=4, width=4, encoding='16UC1', step=8, data=bytes(32))
+        m.header.stamp = rospy.Time.now()
+        stamps.add(m.header.stamp)
+        cam.pub.publish(m)
+        time.sleep(0.2)
+    frames.wait_count(1, 1.0)
+    assert all(f.robots == [] and f.header.stamp in stamps for f in frames.snapshot())
     wait_until(lambda: "'16UC1' is not supported: publish mono8 or bgr8" in proc.output(), WAIT,
                what='the warning naming the encoding')

@@ -42,13 +42,22 @@ def set_time(stamp):
         rospy.rostime._set_rostime(stamp)
 
 
+def linked_publishers(sub):
+    """The names of the nodes publishing to our subscriber ``sub`` over links that are up:
+    connected, their header read, not closed (a killed node's link closes, a stalled one's
+    stays open). Not ``get_num_connections``: it counts a link before its TCP connection is
+    made (rospy's create_transport), and a message sent meanwhile is lost."""
+    impl = sub.impl
+    if impl is None:
+        return set()
+    return {c.callerid_pub for c in list(impl.connections or ())
+            if not c.done and c.callerid_pub != 'unknown'}     # (rospy's value before the header)
+
+
 def publisher_linked(sub, node):
     """Whether node ``node`` (its name, e.g. '/robot0/controller') publishes to our subscriber
-    ``sub`` over a link that is up (rospy's own connection list: a killed node's link closes,
-    a stalled one's stays open)."""
-    impl = sub.impl
-    return impl is not None and any(c.callerid_pub == node and not c.done
-                                    for c in list(impl.connections or ()))
+    ``sub`` over a link that is up."""
+    return node in linked_publishers(sub)
 
 
 def _leave_master():
