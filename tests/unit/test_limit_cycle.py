@@ -137,6 +137,8 @@ def test_obstacle_rejects_bad_kind_and_radius():
     (dict(form='polar'), 'form'),
     (dict(clear_margin=0.16), 'clear_margin'),   # keep-out disc must lie inside the cycle
     (dict(k=0.0), 'k'),
+    (dict(back_deg=180.0), 'back_deg'),
+    (dict(back_deg=0.0), 'back_deg'),
 ])
 def test_avoider_validates_parameters(kwargs, match):
     params = dict(robot_radius=0.105, delta=0.2, eps_c=0.05)
@@ -559,3 +561,83 @@ def test_two_robots_head_on_pass_on_the_same_hand(dy):
     assert d_min > 2 * GENERIC.radius + 0.03
     assert all(0.0 < a < 5.0 for a in avoided)
     assert lit_min < d_min
+
+
+class Creeping:
+    """A reference that moves in a straight line from (x, y) with heading th at speed v
+    (v = 0: still): a slot that a failed robot's disc sweeps over, or one that stays on it."""
+
+    def __init__(self, x, y, th, v):
+        self.x, self.y, self.th, self.v = x, y, th, v
+
+    def sample(self, t):
+        return Reference(self.x + self.v * t * math.cos(self.th),
+                         self.y + self.v * t * math.sin(self.th), self.th, self.v, 0.0)
+
+
+def beside_run(ref_traj, start_phi, t_end, **over):
+    """An e-puck2 on the cycle round a failed e-puck2 at the origin (E4's delta 0.05), at
+    polar angle ``start_phi`` [rad] heading at it (captured at once), its reference
+    ``ref_traj``: the run and the avoider."""
+    dead = [Obstacle('robot0', 0.0, 0.0, EPUCK.radius, 'failed')]
+    av = LimitCycleAvoider.for_profile(EPUCK, delta=0.05, **over)
+    rc = av.cycle_radius(dead[0])
+    start = (rc * math.cos(start_phi), rc * math.sin(start_phi), start_phi + math.pi)
+    run = simulate('beside', ref_traj, start, dead, EPUCK, av,
+                   TrackingController(EPUCK.gains['eps'], EPUCK.gains['b']), t_end)
+    return run, av
+
+
+def test_beside_a_slot_a_failed_robot_sweeps_out_of_the_robot_waits_then_joins_it():
+    """e4_standby_six, the leader's failure: the slot (0.014 m/s) moves out of the failed
+    robot's keep-out disc. The robot, on the cycle 45 deg before it (clockwise), stops at the
+    cycle's point nearest the slot and joins it once it is clear; it does not pass the slot
+    and go round the failed robot once more (which took 12 s more)."""
+    av = LimitCycleAvoider.for_profile(EPUCK, delta=0.05)
+    dead = Obstacle('robot0', 0.0, 0.0, EPUCK.radius, 'failed')
+    rk = av.keep_out_radius(dead)
+    slot = Creeping(0.04 * math.cos(-2.2), 0.04 * math.sin(-2.2), -2.2, 0.014)
+    clear = (rk - 0.04) / 0.014                      # [s] the slot leaves Rk
+    run, _ = beside_run(slot, -2.2 + math.radians(45), 30.0)
+    run.report()
+    assert run.errors[-1] < 0.005
+    within = [t for t, e in zip(run.times, run.errors) if e < 0.01]
+    assert within and within[0] < clear + 3.0, (within[:1], clear)
+    assert run.min_clearance > 0.0
+
+
+@pytest.mark.parametrize('side', [1, -1])
+def test_beside_a_still_slot_on_a_failed_robot_the_robot_waits_at_its_nearest_point(side):
+    """A slot that stays inside the keep-out disc (it creeps out at 0.5 mm/s, from 3 cm
+    to 5 cm of the failed robot's centre): the robot goes the shorter way (reversing its
+    orbit when the slot is behind it) to the cycle's point nearest the slot, and waits there,
+    whichever side it starts on."""
+    slot = Creeping(0.03, 0.0, 0.0, 0.0005)
+    run, av = beside_run(slot, side * math.radians(100), 40.0)
+    run.report()
+    rc = av.cycle_radius(Obstacle('robot0', 0.0, 0.0, EPUCK.radius, 'failed'))
+    for t in (30.0, 40.0):                       # at the cycle's point nearest the slot
+        gap = rc - (0.03 + 0.0005 * t)
+        assert run.window(t - 0.01, t)[-1] == pytest.approx(gap, abs=0.005)
+    assert len(run.captures()) == 1 and not run.releases()
+    assert run.min_clearance > 0.0
+
+
+def test_a_reference_crossing_the_obstacle_or_a_team_mate_is_not_waited_for():
+    av = LimitCycleAvoider.for_profile(EPUCK, delta=0.05)
+    dead = Obstacle('robot0', 0.0, 0.0, EPUCK.radius, 'failed')
+    mate = Obstacle('robot1', 0.0, 0.0, EPUCK.radius, 'robot')
+    pose = (0.1, 0.0, -math.pi / 2)
+    toward = Reference(-0.05, 0.0, 0.0, 0.014, 0.0)           # inside Rk, toward the centre
+    away = Reference(-0.05, 0.0, math.pi, 0.014, 0.0)
+    assert av.to_go(pose, dead, 1, toward) is None
+    assert av.to_go(pose, dead, 1, away) == pytest.approx(-math.pi) or \
+        av.to_go(pose, dead, 1, away) == pytest.approx(math.pi)
+    assert av.to_go(pose, mate, 1, away) is None
+    assert av.to_go(pose, dead, 1, Reference(-0.2, 0.0, math.pi, 0.014, 0.0)) is None   # clear
+    assert LimitCycleAvoider.for_profile(EPUCK, delta=0.05, pace=False).to_go(
+        pose, dead, 1, away) is None
+    # clockwise (s = +1) goes toward decreasing angles: a slot 30 deg clockwise is ahead
+    ahead = Reference(0.05 * math.cos(-0.5), 0.05 * math.sin(-0.5), -0.5, 0.0, 0.0)
+    assert av.to_go((0.1, 0.0, -math.pi / 2), dead, 1, ahead) == pytest.approx(0.5)
+    assert av.to_go((0.1, 0.0, math.pi / 2), dead, -1, ahead) == pytest.approx(-0.5)

@@ -84,6 +84,15 @@ cycle Rc, and changes the decisions (docs/thesis_model.md section 7, last note):
   reference needs ~17 s to cross, one loop takes ~25 s). The thesis's constant v is
   ``pace=False``; thd' is computed at the commanded v either way. The caller saturates (v, w)
   with the wheel limits (``RobotProfile.saturate``, which keeps the curvature).
+* Beside a blocked reference (with ``pace``; obstacles of kinds 'static' and 'failed'): while
+  the reference lies inside Rk and is not moving toward the obstacle's centre (a slot that
+  a failed robot sweeps out of, or a still one), the robot goes along the cycle to the point
+  nearest the reference and waits there: v = v_nominal clip(a Rc / (Rc / 2), 0, 1), a the
+  angle still to go in the orbit's direction. When the reference is more than ``back_deg``
+  (45 deg) behind, the orbit's direction is reversed (the shorter way back). Without it the
+  robot passed a slot that was about to clear and went round the obstacle once more: 12 s of
+  the 24 s re-formation of e4_standby_six. A reference that crosses the obstacle (moving
+  toward its centre) is met on the far side by the orbit as before.
 
 Defaults per profile (``LimitCycleAvoider.for_profile``)
 -------------------------------------------------------
@@ -117,6 +126,7 @@ HYSTERESIS_PER_DELTA = 0.5   # h = delta / 2
 HEADING_TOL_DEG = 75.0       # release: heading within this of the bearing to the reference [deg]
 TIE_PER_RC = 0.1             # direction choice: |offset of T| below 0.1 Rc counts as a tie
 PACE_MIN = 0.2               # pacing: the orbit speed never drops below 0.2 v_nominal
+BACK_DEG = 45.0              # beside a blocked reference: reverse when it is this far behind
 _TINY = 1e-12
 
 
@@ -358,6 +368,9 @@ class LimitCycleAvoider:
         the thesis's constant v_nominal.
     pace_min : float
         Lowest paced speed as a fraction of v_nominal, in (0, 1].
+    back_deg : float
+        Beside a blocked reference: reverse the orbit when the reference is more than this
+        behind [deg], in (0, 180).
     literal : bool
         True: the printed algorithm (module docstring), the baseline.
 
@@ -370,7 +383,7 @@ class LimitCycleAvoider:
     def __init__(self, robot_radius, delta, eps_c, k=K_SIMULATION, v_nominal=0.25,
                  hysteresis=None, form=None, gain=1.0, clear_margin=None,
                  heading_tol_deg=HEADING_TOL_DEG, robot_direction=-1, pace=True,
-                 pace_min=PACE_MIN, literal=False):
+                 pace_min=PACE_MIN, back_deg=BACK_DEG, literal=False):
         def finite(name, val, lo=None, strict=True):
             if isinstance(val, bool) or not isinstance(val, (int, float)) \
                     or not math.isfinite(val):
@@ -414,6 +427,10 @@ class LimitCycleAvoider:
         if self.pace_min > 1.0:
             raise ValueError('LimitCycleAvoider: pace_min must be in (0, 1], got %g'
                              % self.pace_min)
+        self.back = math.radians(finite('back_deg', back_deg, 0.0))
+        if not self.back < math.pi:
+            raise ValueError('LimitCycleAvoider: back_deg must be in (0, 180), got %g'
+                             % back_deg)
         self.reset()
 
     @classmethod
@@ -479,10 +496,30 @@ class LimitCycleAvoider:
         lead = (pose[0] - ref.x) * math.cos(heading) + (pose[1] - ref.y) * math.sin(heading)
         return self.v_nominal * min(1.0, max(self.pace_min, 1.0 - lead / rc))
 
-    def _avoid(self, pose, obstacle, s, ref=None):
+    def to_go(self, pose, obstacle, s, ref):
+        """Beside a blocked reference (module docstring): the angle [rad] in (-pi, pi] the
+        robot still has to go along the orbit of direction s to the point of the cycle nearest
+        the reference (< 0: it is past it); None when the reference is not blocked: outside
+        Rk, moving toward the obstacle's centre, or none; or the obstacle is a team-mate."""
+        if ref is None or not self.pace or self.literal or obstacle.kind == 'robot':
+            return None
+        dx, dy = ref.x - obstacle.x, ref.y - obstacle.y
+        if math.hypot(dx, dy) > self.keep_out_radius(obstacle):
+            return None
+        heading, _, moving = _ref_motion(ref)
+        if moving and dx * math.cos(heading) + dy * math.sin(heading) < 0.0:
+            return None
+        # s = +1 (clockwise) orbits toward decreasing polar angle
+        here = math.atan2(pose[1] - obstacle.y, pose[0] - obstacle.x)
+        return wrap_angle(s * (here - math.atan2(dy, dx)))
+
+    def _avoid(self, pose, obstacle, s, ref=None, to_go=None):
         rc = self.cycle_radius(obstacle)
         center = (obstacle.x, obstacle.y)
-        v, w = self.orbit_command(pose, center, rc, s, self.pace_speed(pose, ref, rc))
+        v = self.pace_speed(pose, ref, rc)
+        if to_go is not None:       # beside a blocked reference: stop at its nearest point
+            v = min(v, self.v_nominal * min(1.0, max(0.0, 2.0 * to_go)))
+        v, w = self.orbit_command(pose, center, rc, s, v)
         return Decision('avoiding', obstacle.name, v, w,
                         Cycle(center, rc, s, self.region_radius(obstacle)))
 
@@ -561,7 +598,11 @@ class LimitCycleAvoider:
         if self.active is None:
             self.direction = None
             return Decision('tracking')
-        return self._avoid(pose, geo[self.active][0], self.direction, ref)
+        o = geo[self.active][0]
+        to_go = self.to_go(pose, o, self.direction, ref)
+        if to_go is not None and to_go < -self.back:     # the shorter way back
+            self.direction, to_go = -self.direction, -to_go
+        return self._avoid(pose, o, self.direction, ref, to_go)
 
     def _captures(self, pose, o, d, kappa):
         """Capture rule (module docstring): the obstacle matters to the robot's motion."""
