@@ -425,9 +425,6 @@ def test_seeded_soak_detects_every_failure_takes_every_robot_back_and_stays_safe
     assert res.returncode == (1 if bad else 0), res.stdout + res.stderr
 
 
-@pytest.mark.xfail(reason='falls short (issue 14, re-formation): a robot relaunched 7.3 m behind '
-                   'its slot re-forms in about 72 s (three runs: 71.80, 71.79, 71.88 s); the '
-                   'bound stays 60 s', strict=False)
 @pytest.mark.soak
 @pytest.mark.xdist_group('seeded_soak')
 def test_seeded_soak_reforms_within_60_s_of_every_event(seeded_soak):
