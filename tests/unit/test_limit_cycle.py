@@ -575,12 +575,12 @@ class Creeping:
                          self.y + self.v * t * math.sin(self.th), self.th, self.v, 0.0)
 
 
-def beside_run(ref_traj, start_phi, t_end, **over):
+def beside_run(ref_traj, start_phi, t_end):
     """An e-puck2 on the cycle round a failed e-puck2 at the origin (E4's delta 0.05), at
     polar angle ``start_phi`` [rad] heading at it (captured at once), its reference
     ``ref_traj``: the run and the avoider."""
     dead = [Obstacle('robot0', 0.0, 0.0, EPUCK.radius, 'failed')]
-    av = LimitCycleAvoider.for_profile(EPUCK, delta=0.05, **over)
+    av = LimitCycleAvoider.for_profile(EPUCK, delta=0.05)
     rc = av.cycle_radius(dead[0])
     start = (rc * math.cos(start_phi), rc * math.sin(start_phi), start_phi + math.pi)
     run = simulate('beside', ref_traj, start, dead, EPUCK, av,

@@ -88,8 +88,9 @@ cycle Rc, and changes the decisions (docs/thesis_model.md section 7, last note):
   the reference lies inside Rk and is not moving toward the obstacle's centre (a slot that
   a failed robot sweeps out of, or a still one), the robot goes along the cycle to the point
   nearest the reference and waits there: v = v_nominal clip(2 a, 0, 1), a [rad] the angle
-  still to go in the orbit's direction (it slows over the last half radian, Rc / 2 of arc). When the reference is more than ``back_deg``
-  (45 deg) behind, the orbit's direction is reversed (the shorter way back). Without it the
+  still to go in the orbit's direction (it slows over the last half radian, Rc / 2 of arc).
+  When the reference is more than ``back_deg`` (45 deg) behind, the orbit's direction is
+  reversed (the shorter way back). Without it the
   robot passed a slot that was about to clear and went round the obstacle once more: 12 s of
   the 24 s re-formation of e4_standby_six. A reference that crosses the obstacle (moving
   toward its centre) is met on the far side by the orbit as before.
