@@ -15,6 +15,7 @@ cited in each module):
   roster   tag id -> robot (RobotTag list), tag size and height, from a roster mapping
   tracker  search windows, banded full-frame scans, duplicate-id rule, filters: per frame
   node_setup    the node's parameters checked: the roster's tags, the camera pose's source
+  image_heap    glibc's malloc thresholds for a process that moves full frames
 
 OpenCV (cv2 with aruco) is imported only inside functions (tags, render, detect, camera_info,
 calibration, baseline, tracker), as are yaml and pupil_apriltags, so camera, pose, filter and
