@@ -6,10 +6,9 @@ the grey image). glibc returns the freed top of its heap to the kernel once more
 (adaptive) mmap threshold is free, so the next frame's buffers fault their pages in again,
 zero-filled: 8.2 M minor page faults in the suite's 260 s camera run, and 81 s of its 319 s of
 CPU in the kernel. With the mmap threshold at 64 MB and the trim threshold at 256 MB the heap
-keeps those pages: 0.3 M faults, 244 s of CPU, the run 25 % shorter, the same report.
+keeps those pages: 0.32 M faults, 255 s of CPU, the run 22 % shorter, the same report.
 """
 import ctypes
-import ctypes.util
 
 M_TRIM_THRESHOLD = -1     # glibc malloc.h
 M_MMAP_THRESHOLD = -3
@@ -21,8 +20,7 @@ def keep_image_buffers():
     """Set glibc's mmap and trim thresholds for a process that moves full frames; True when
     set, False where the C library has no ``mallopt`` (not glibc): nothing changes there."""
     try:
-        libc = ctypes.CDLL(ctypes.util.find_library('c') or 'libc.so.6')
-        mallopt = libc.mallopt
+        mallopt = ctypes.CDLL(None).mallopt     # the process's own C library, already loaded
     except (OSError, AttributeError):
         return False
     mallopt.argtypes, mallopt.restype = [ctypes.c_int, ctypes.c_int], ctypes.c_int
