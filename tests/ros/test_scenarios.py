@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 import rosbag
+import yaml
 
 from harness import ROOT
 
@@ -19,6 +20,48 @@ def run_scenario(ros_env, scenario, out, timeout=900, sim='true', localization='
     return subprocess.run(['rosrun', 'formation_sim', 'run_scenario', scenario, '--out',
                            str(out), '--quiet', '--sim', sim, '--localization', localization],
                           env=ros_env.env, capture_output=True, text=True, timeout=timeout)
+
+
+def lap_earlier(name, folder):
+    """The packaged scenario ``name`` with every instant from its trajectory's first period P
+    on (events, expectations, duration) P earlier, written to folder/NAME.yaml; returns its
+    path. On a periodic trajectory (the S4 and E4 circles, P = 180 s) the failures then happen
+    at the same points of it, to a team as settled (each file checks its slots to 1 mm from
+    t = 60 s), in 180 s less simulated time: a failure at t = 259 s comes at t = 79 s. The
+    thesis's own times run in ``make scenarios``."""
+    from formation_control import scenario as scenario_mod
+    scn = scenario_mod.load(name)
+    with open(scn.source) as f:
+        data = yaml.safe_load(f)
+    lap = data['trajectory']['period']
+
+    def move(t):
+        return t - lap if t >= lap else t
+    times = [e['t'] for e in data['events']] + [x[k] for x in data.get('expect', [])
+                                               for k in ('t', 'after', 'until') if k in x]
+    kept, moved = [t for t in times if t < lap], [t - lap for t in times if t >= lap]
+    assert moved and (not kept or max(kept) < min(moved)), (name, kept, moved)
+    for e in data['events']:
+        e['t'] = move(e['t'])
+    for x in data.get('expect', []):
+        for k in ('t', 'after', 'until'):
+            if k in x:
+                x[k] = move(x[k])
+    data['duration'] = move(data['duration'])
+    path = os.path.join(str(folder), os.path.basename(scn.source))
+    with open(path, 'w') as f:
+        yaml.safe_dump(data, f, sort_keys=False)
+    return path
+
+
+def test_lap_earlier_moves_every_instant_of_the_second_lap_on(tmp_path):
+    with open(lap_earlier('s4_fail_2_1_0', tmp_path)) as f:
+        data = yaml.safe_load(f)
+    assert [e['t'] for e in data['events']] == [79, 120, 160] and data['duration'] == 200
+    windows = [(x.get('t'), x.get('after'), x.get('until')) for x in data['expect']]
+    assert windows[:4] == [(78, None, None), (80, None, None), (121, None, None),
+                           (161, None, None)]
+    assert (None, 180, 200) in windows and (None, 79, None) in windows
 
 
 def report(out):
@@ -34,7 +77,8 @@ def report(out):
 FALLS_SHORT = {
     # name: [(pattern, ceiling [s])]                                  measured, goal
     's4_leader_failure': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=259 ', 15)],  # 12.2, 10
-    'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=259 ', 60)],      # 12.7, 10
+    # (run one lap earlier in the suite: lap_earlier)
+    'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=79 ', 60)],       # 12.7, 10
     's7_lose_three': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=30 ', 25)],       # 16.3, 15
 }
 
@@ -279,11 +323,12 @@ S4_FAILURES = {'s4_' + k: v for k, v in FAILURE_TABLES.items() if k != 'leader_f
 
 @pytest.mark.parametrize('name', sorted(S4_FAILURES))
 def test_s4_failure_cases(ros_env, tmp_path, name):
-    """Each failure case of the thesis's section 4.3: the role-table sequence, detection within
-    0.3 s, the remaining followers re-formed within 15 s, nobody closer than 2 Rr + 2 cm."""
-    rep = run_failure_case(ros_env, tmp_path, name, S4_FAILURES[name])
+    """Each failure case of the thesis's section 4.3, one lap earlier (``lap_earlier``): the
+    role-table sequence, detection within 0.3 s, the remaining followers re-formed within 15 s,
+    nobody closer than 2 Rr + 2 cm."""
+    rep = run_failure_case(ros_env, tmp_path, lap_earlier(name, tmp_path), S4_FAILURES[name])
     for event, t in rep['reformation_time_s'].items():
-        if not event.endswith('at 340'):          # (s4_fail_2_1_0: robot3 is alone then)
+        if not event.endswith('at 160'):          # (s4_fail_2_1_0: robot3 is alone then)
             assert t is not None and t <= 15.0, (event, t)
     assert rep['min_inter_robot_distance_m'] >= GENERIC_MIN
     assert rep['contacts'] == 0 and rep['role_conflicts'] == []
@@ -304,12 +349,14 @@ def test_e4_failure_cases(ros_env, tmp_path, name, sim, localization):
     tracking bounds), nobody closer than 2 Rr + 1 cm, no contact, no conflict;
     e4_leader_failure with its phases shortened (tests/data) in hil too (every command
     through the robot's driver, TCP and its firmware emulator) and in camera mode (the
-    simulator renders the overhead camera, /overhead_localization gives every pose)."""
+    simulator renders the overhead camera, /overhead_localization gives every pose); the
+    packaged cases one lap earlier (``lap_earlier``)."""
     if name in E4_FAILURES_DATA:
         rep = run_failure_case(ros_env, tmp_path, os.path.join(DATA, name + '.yaml'),
                                E4_FAILURES_DATA[name], sim, localization)
     else:
-        rep = run_failure_case(ros_env, tmp_path, name, E4_FAILURES[name], sim, localization)
+        rep = run_failure_case(ros_env, tmp_path, lap_earlier(name, tmp_path),
+                               E4_FAILURES[name], sim, localization)
     if localization == 'camera':   # every pose the controllers used came from the camera
         with rosbag.Bag(str(tmp_path / 'run.bag')) as bag:
             callers = {c.topic: c.header['callerid'].decode() for c in bag._get_connections()
