@@ -34,20 +34,15 @@ def lap_earlier(name, folder):
     with open(scn.source) as f:
         data = yaml.safe_load(f)
     lap = data['trajectory']['period']
-
-    def move(t):
-        return t - lap if t >= lap else t
-    times = [e['t'] for e in data['events']] + [x[k] for x in data.get('expect', [])
-                                               for k in ('t', 'after', 'until') if k in x]
-    kept, moved = [t for t in times if t < lap], [t - lap for t in times if t >= lap]
+    # every instant of the file, as (mapping, key)
+    instants = [(e, 't') for e in data['events']] + [(data, 'duration')] + [
+        (x, k) for x in data.get('expect', []) for k in ('t', 'after', 'until') if k in x]
+    kept = [d[k] for d, k in instants if d[k] < lap]
+    moved = [d[k] - lap for d, k in instants if d[k] >= lap]
     assert moved and (not kept or max(kept) < min(moved)), (name, kept, moved)
-    for e in data['events']:
-        e['t'] = move(e['t'])
-    for x in data.get('expect', []):
-        for k in ('t', 'after', 'until'):
-            if k in x:
-                x[k] = move(x[k])
-    data['duration'] = move(data['duration'])
+    for d, k in instants:
+        if d[k] >= lap:
+            d[k] -= lap
     path = os.path.join(str(folder), os.path.basename(scn.source))
     with open(path, 'w') as f:
         yaml.safe_dump(data, f, sort_keys=False)
