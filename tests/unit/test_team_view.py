@@ -207,6 +207,30 @@ def test_no_state_is_owed_of_a_tick_that_carried_no_pose_of_the_leader():
     assert v.owed(1.3, 1.2, 1.1, others=False) == []             # the tick of 1.2 had none
 
 
+def test_a_new_leader_owes_its_state_of_the_tick_it_took_the_lead_at():
+    """With ticks, at a leader change the follower waits for the new leader's first state as
+    for a leader's regular one: without, whether it was in decided, by the machine's load,
+    whether the follower tracked or waited at that tick (E3-2 with a unit-test run beside it:
+    one tick of waiting, re-formed 48.28 s after a switch instead of 48.25 s)."""
+    v = view()                                                   # robot2
+    v.on_roles(table(1, ['robot0', 'robot1', 'robot2', 'robot3']))
+    v.on_roles(table(2, ['robot1', 'robot2', 'robot3', '']))
+    v.act_on(1)                                                  # tick 1.0: robot0 leads
+    v.on_leader_state('robot0', 1.0, STATE)
+    for t in (1.0, 1.1):
+        v.on_pose('robot1', 0.0, 0.0, t)
+    v.act_on(2)                                                  # tick 1.1: robot1 leads
+    assert v.owed(1.2, 1.1, 1.0, others=False) == ['leader']     # its state of 1.1
+    v.on_leader_state('robot1', 1.1, STATE)
+    assert v.owed(1.2, 1.1, 1.0, others=False) == []
+    v.on_pose('robot1', 0.0, 0.0, 1.2)
+    v.act_on(2)                                                  # tick 1.2: robot1 led before
+    assert v.owed(1.3, 1.2, 1.1, others=False) == ['leader']     # now as a regular sender
+    v.on_pose('robot1', 0.0, 0.0, 1.3)
+    v.act_on(2)                                  # tick 1.3: it sent nothing of 1.2 (failed)
+    assert v.owed(1.4, 1.3, 1.2, others=False) == []             # waited for once, no more
+
+
 def test_a_non_finite_pose_of_another_robot_is_no_pose():
     """A localization that lost a robot and sent NaN: no NaN obstacle, and no state owed of a
     tick the leader had no finite pose of (it acts on none: RobotController.on_pose), which a

@@ -25,7 +25,8 @@ leader states from ``/team/leader_state``, the other robots' poses) and reads ba
   extrapolated to t (``FormationController.desired``), and the other robots' poses count up to
   t (``upto=t``). What a tick still waits for is ``owed``: the leader's state of the previous
   tick, the others' poses of this one, each only from a sender whose stream was regular (it
-  sent the tick before), so a failed sender is waited for once, never again.
+  sent the tick before; the leader's also when it took the lead at the previous tick), so a
+  failed sender is waited for once, never again.
 
 Pure (no rospy): the controller node holds the lock; lengths m, angles rad, times s.
 """
@@ -69,6 +70,7 @@ class TeamView:
         self.table = None       # the role table in force (anything with epoch, slots, standby)
         self.held = []          # the tables received, by epoch, the newest last
         self.cap = None         # act on tables up to this epoch (act_on); None: the newest
+        self.led_before = None  # the leader in force before the last act_on (its tick's)
         self.leader = {}        # robot -> deque of (t, posture.LeaderState) it sent
         self.others = {}        # robot -> deque of (t, x, y), its poses
 
@@ -84,6 +86,7 @@ class TeamView:
     def act_on(self, epoch):
         """At a tick: act on the newest table up to ``epoch`` (-1: the newest of all).
         Returns (old role, new role)."""
+        self.led_before = self.leader_robot()
         self.cap = None if epoch < 0 else int(epoch)
         return self._in_force()
 
@@ -154,11 +157,16 @@ class TeamView:
                      if previous <= max(p[0] for p in poses) < t]
         if self.role_epoch()[0] >= 1 and earlier is not None:
             leader = self.leader_robot()
-            stamps = [e[0] for e in self.leader.get(leader, ())]
+            newest = max((e[0] for e in self.leader.get(leader, ())), default=-math.inf)
+            regular = earlier <= newest
+            # a leader that took over at the previous tick (act_on) owes its first state as
+            # well: whether that one was in decided, by the load, whether a follower tracked
+            # or waited at the tick after a leader change (E3-2 under load)
+            new = self.led_before is not None and self.led_before != leader
             # the leader sends its state of a tick only when it had its pose of the tick: none
             # is owed of a tick without it (its localization lost, the camera missed it),
             # whose poses were all in before this tick (its message, or waited for)
-            if stamps and earlier <= max(stamps) < previous and any(
+            if newest < previous and (regular or new) and any(
                     abs(p[0] - previous) <= STAMP_EPS for p in self.others.get(leader, ())):
                 owed.append('leader')
         return owed
