@@ -6,14 +6,17 @@ k-1, which it must wait for, as the leader had its pose of k-1), and checks
 every command against the ROS-free RobotController fed the same messages in the order of the
 protocol. Wall-clock time (no simulator); the stamps are the instants of publication. The pose
 topics (localization camera); the ticks of /team/poses bring every pose at once, and the same
-wait covers the leader's state (and the role table, tests/unit/test_team_view.py)."""
+wait covers the leader's state (and the role table, tests/unit/test_team_view.py). The second
+test feeds ticks of /team/poses across a leader change: the new leader's first state is owed."""
 import math
+import sys
 import time
 
 import rospy
 from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Bool
 
-from formation_control.msg import ControllerState, LeaderState, RoleTable
+from formation_control.msg import ControllerState, LeaderState, RoleTable, TeamPoses
 from formation_control.paths import SCENARIO_DIR
 from formation_control.posture import LeaderState as Leader
 from formation_control.profiles import get_profile
@@ -120,4 +123,116 @@ def test_a_followers_commands_do_not_depend_on_the_order_its_inputs_arrive_in(ro
         for p in (pose_pub, leader_pose_pub, ls_pub, roles):
             p.unregister()
         states.close()
+    assert 'Traceback' not in node.output(), node.output()
+
+
+# the peer that stands for the new leader's controller: its node is /robot0/controller, as
+# robot.launch names it, and it sends on /team/leader_state what the test gives it
+PEER = '''
+import rospy
+from formation_control.msg import LeaderState
+from std_msgs.msg import Bool
+rospy.init_node('controller')
+out = rospy.Publisher('/team/leader_state', LeaderState, queue_size=10, tcp_nodelay=True)
+ready = rospy.Publisher('/tick_order_peer/ready', Bool, queue_size=1, latch=True)
+rospy.Subscriber('/tick_order_peer/say', LeaderState, out.publish, queue_size=10)
+while not rospy.is_shutdown() and out.get_num_connections() < 1:
+    rospy.sleep(0.05)
+ready.publish(True)
+rospy.spin()
+'''
+NEW = 'robot0'                       # takes the lead from robot2 at tick 3
+FAR = {'robot0': (20.0, 20.0), 'robot2': (25.0, 20.0), 'robot3': (30.0, 20.0)}
+
+
+def test_a_follower_waits_for_a_new_leaders_first_state(ros):
+    """Ticks of /team/poses (ideal localization): robot2 leads up to tick 2, robot0 from tick 3
+    (epoch 2). At tick 4 robot1 is owed robot0's first state, of tick 3, which comes 0.3 s of
+    wall time after tick 4's poses, longer than ``~input_wait`` (0.1 s): the follower waits for
+    it (robot0's controller is linked) and tracks at tick 4, as the ROS-free controller fed in
+    the protocol's order does. Before, nothing was owed of a leader that had sent no state yet,
+    and whether it was in decided (README "Tick order")."""
+    node = ros.start(['rosrun', 'formation_control', 'controller', '__ns:=/' + ROBOT,
+                      '_scenario:=s4_nominal', '_robot:=' + ROBOT, '_input_wait:=0.1',
+                      '_localization:=ideal'],    # (the test above left camera on the master)
+                     'controller_new_leader')
+    ros.start([sys.executable, '-c', PEER, '__ns:=/' + NEW, '__name:=controller'], 'peer')
+    poses_pub = rospy.Publisher('/team/poses', TeamPoses, queue_size=10, tcp_nodelay=True)
+    ls_pub = rospy.Publisher('/team/leader_state', LeaderState, queue_size=10)
+    say = rospy.Publisher('/tick_order_peer/say', LeaderState, queue_size=10)
+    roles = rospy.Publisher('/team/roles', RoleTable, queue_size=10)
+    ready = Recorder('/tick_order_peer/ready', Bool)
+    states = Recorder('/%s/controller/state' % ROBOT, ControllerState)
+    tables = [(1, ['robot2', 'robot1', 'robot0', 'robot3']), (2, SLOTS)]
+    try:
+        wait_until(lambda: all(p.get_num_connections() for p in (poses_pub, ls_pub, say,
+                                                                 roles)), 30,
+                   what='the controller and the peer to subscribe')
+        ready.wait_count(1, 30, 'the peer linked to the controller')
+        time.sleep(0.5)                          # (the controller's end of that link)
+        for epoch, slots in tables:
+            table = RoleTable(epoch=epoch, slots=slots, standby=[])
+            table.header.stamp = rospy.Time.now()
+            roles.publish(table)
+        time.sleep(0.5)                          # both tables are in before the first tick
+
+        def leader_of(k):
+            return 'robot2' if k < 3 else NEW
+
+        def others_at(k):
+            """(robot, x, y) of the others at tick k: the leader where its state puts it."""
+            return [(r, *(leader_pose(k)[:2] if r == leader_of(k) else FAR[r]))
+                    for r in ('robot0', 'robot2', 'robot3')]
+
+        def send_state(stamp, k):
+            s = leader_at(k)
+            m = LeaderState(robot=leader_of(k), epoch=1 if k < 3 else 2, x=s.x, y=s.y,
+                            theta=s.theta, v=s.v, w=s.w, v_dot=s.v_dot, w_dot=s.w_dot)
+            m.header.stamp = stamp
+            (ls_pub if k < 3 else say).publish(m)
+
+        stamps = []
+        for k in range(6):
+            n = len(states.snapshot())
+            stamps.append(rospy.Time.now())
+            m = TeamPoses(robots=[r for r, _, _ in others_at(k)] + [ROBOT], epoch=1 if k < 3
+                          else 2)
+            m.header.stamp, m.header.frame_id = stamps[k], 'world'
+            m.stamps = [stamps[k]] * 4
+            m.x = [x for _, x, _ in others_at(k)] + [POSE[0]]
+            m.y = [y for _, _, y in others_at(k)] + [POSE[1]]
+            m.theta = [leader_pose(k)[2] if r == leader_of(k) else 0.0
+                       for r, _, _ in others_at(k)] + [POSE[2]]
+            poses_pub.publish(m)
+            if k == 4:                           # robot0's first state, of tick 3: late
+                time.sleep(LATE + 0.05)
+                send_state(stamps[3], 3)
+            if k != 3:
+                time.sleep(0.02)
+                send_state(stamps[k], k)
+            states.wait_count(n + 1, 10, 'the command of tick %d' % k)
+            if k == 0:      # a follower's second tick is owed nothing: the state must be in
+                time.sleep(0.2)
+        got = {m.header.stamp: (m.mode, m.v, m.w) for m in states.snapshot()}
+        got = [got[t] for t in stamps]
+
+        core = RobotController(ROBOT, load('%s/s4_nominal.yaml' % SCENARIO_DIR),
+                               get_profile('generic'))
+        for epoch, slots in tables:
+            core.on_roles(CoreTable(epoch=epoch, slots=tuple(slots), standby=()))
+        want = []
+        for k, t in enumerate(stamps):
+            tick = core.on_tick(t.to_sec(), POSE, [(r, x, y, t.to_sec()) for r, x, y in
+                                                   others_at(k)], 1 if k < 3 else 2)
+            want.append((tick.out.mode,) + tick.cmd)
+            core.on_leader_state(leader_of(k), t.to_sec(), leader_at(k))
+        assert want[3][0] == 'waiting' and want[4][0] != 'waiting', want
+        for k, (g, w) in enumerate(zip(got, want)):
+            assert g[0] == w[0] and abs(g[1] - w[1]) < 1e-9 and abs(g[2] - w[2]) < 1e-9, (
+                k, got, want)
+    finally:
+        for p in (poses_pub, ls_pub, say, roles):
+            p.unregister()
+        for rec in (ready, states):
+            rec.close()
     assert 'Traceback' not in node.output(), node.output()
