@@ -179,14 +179,18 @@ def test_a_follower_waits_for_a_new_leaders_first_state(ros):
         def leader_of(k):
             return 'robot2' if k < 3 else NEW
 
+        def epoch_of(k):
+            return 1 if k < 3 else 2
+
         def others_at(k):
-            """(robot, x, y) of the others at tick k: the leader where its state puts it."""
-            return [(r, *(leader_pose(k)[:2] if r == leader_of(k) else FAR[r]))
+            """(robot, x, y, theta) of the others at tick k: the leader where its state puts
+            it."""
+            return [(r,) + (leader_pose(k) if r == leader_of(k) else FAR[r] + (0.0,))
                     for r in ('robot0', 'robot2', 'robot3')]
 
         def send_state(stamp, k):
             s = leader_at(k)
-            m = LeaderState(robot=leader_of(k), epoch=1 if k < 3 else 2, x=s.x, y=s.y,
+            m = LeaderState(robot=leader_of(k), epoch=epoch_of(k), x=s.x, y=s.y,
                             theta=s.theta, v=s.v, w=s.w, v_dot=s.v_dot, w_dot=s.w_dot)
             m.header.stamp = stamp
             (ls_pub if k < 3 else say).publish(m)
@@ -195,14 +199,10 @@ def test_a_follower_waits_for_a_new_leaders_first_state(ros):
         for k in range(6):
             n = len(states.snapshot())
             stamps.append(rospy.Time.now())
-            m = TeamPoses(robots=[r for r, _, _ in others_at(k)] + [ROBOT], epoch=1 if k < 3
-                          else 2)
+            robots, x, y, theta = zip(*others_at(k), (ROBOT,) + POSE)
+            m = TeamPoses(robots=robots, stamps=[stamps[k]] * 4, x=x, y=y, theta=theta,
+                          epoch=epoch_of(k))
             m.header.stamp, m.header.frame_id = stamps[k], 'world'
-            m.stamps = [stamps[k]] * 4
-            m.x = [x for _, x, _ in others_at(k)] + [POSE[0]]
-            m.y = [y for _, _, y in others_at(k)] + [POSE[1]]
-            m.theta = [leader_pose(k)[2] if r == leader_of(k) else 0.0
-                       for r, _, _ in others_at(k)] + [POSE[2]]
             poses_pub.publish(m)
             if k == 4:                           # robot0's first state, of tick 3: late
                 time.sleep(LATE + 0.05)
@@ -222,8 +222,8 @@ def test_a_follower_waits_for_a_new_leaders_first_state(ros):
             core.on_roles(CoreTable(epoch=epoch, slots=tuple(slots), standby=()))
         want = []
         for k, t in enumerate(stamps):
-            tick = core.on_tick(t.to_sec(), POSE, [(r, x, y, t.to_sec()) for r, x, y in
-                                                   others_at(k)], 1 if k < 3 else 2)
+            tick = core.on_tick(t.to_sec(), POSE, [(r, x, y, t.to_sec()) for r, x, y, _ in
+                                                   others_at(k)], epoch_of(k))
             want.append((tick.out.mode,) + tick.cmd)
             core.on_leader_state(leader_of(k), t.to_sec(), leader_at(k))
         assert want[3][0] == 'waiting' and want[4][0] != 'waiting', want
