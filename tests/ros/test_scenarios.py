@@ -71,10 +71,8 @@ def report(out):
 # what the runs measured. Nothing else may fail.
 FALLS_SHORT = {
     # name: [(pattern, ceiling [s])]                                  measured, goal
-    's4_leader_failure': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=259 ', 15)],  # 12.2, 10
     # (run one lap earlier in the suite: lap_earlier)
     'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=79 ', 60)],       # 12.7, 10
-    's7_lose_three': [(r're-formed \(within 0.05 m\) ([\d.]+) s after t=30 ', 25)],       # 16.3, 15
 }
 
 

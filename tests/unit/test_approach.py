@@ -77,6 +77,40 @@ def test_a_bad_distance_is_refused(bad):
         Approach(v_max=0.13, distance=bad)
 
 
+@pytest.mark.parametrize('bad', [0.0, 1.2, float('nan'), 'fast'])
+def test_a_bad_speed_share_is_refused(bad):
+    with pytest.raises(ValueError, match=r'approach_share\) must be a number in \(0, 1\]'):
+        Approach(v_max=0.13, distance=0.05, speed_share=bad)
+
+
+def test_the_generic_approach_closes_at_the_top_speed_far_off():
+    """Generic scale (config/profiles.yaml approach_share 1.0): a robot 3 m beside its slot on
+    the S4 circle (a robot moving up across the V of s7_lose_three) drives at the wheel limit
+    and is within 5 cm in 11.2 s, against 13.2 s at 80 % of it (the e-puck2's share)."""
+    gen = get_profile('generic')
+    circle = {'type': 'circle', 'center': [0.0, 0.0], 'radius': 4.0, 'period': 180}
+    slot = Slot(1.0, math.radians(180))
+
+    def settle(gains):
+        traj = make_trajectory(circle)
+        fc = FormationController(gen, traj, [slot], gains)
+        r = traj.sample(100.0)
+        s = fc.desired(100.0, 1, LeaderState(r.x, r.y, r.theta, r.v, r.w, 0.0, 0.0), 100.0)
+        pose, t, rows = (s.x - 3.0 * math.sin(s.theta), s.y + 3.0 * math.cos(s.theta),
+                         s.theta), 100.0, []
+        while t < 140.0:
+            r = traj.sample(t)
+            out = fc.step(t, pose, 1, LeaderState(r.x, r.y, r.theta, r.v, r.w, 0.0, 0.0), t)
+            rows.append((t - 100.0, math.hypot(out.ref.x - pose[0], out.ref.y - pose[1]),
+                         out.v, out.w, out.mode))
+            pose, t = integrate_unicycle(*pose, out.v, out.w, DT), t + DT
+        return settled(rows, 0.05), max(row[2] for row in rows)
+
+    (t_top, v_top), (t_share, v_share) = settle({}), settle({'approach_share': 0.8})
+    assert v_top > 0.999 * gen.max_v and v_share < 0.95 * gen.max_v, (v_top, v_share)
+    assert t_top < 12.0 and t_top < 0.9 * t_share, (t_top, t_share)
+
+
 def test_the_default_gains_bring_a_follower_015_m_off_within_1_cm_in_3_s():
     """E4 scale (the slot moves at 0.014 m/s): 0.15 m to the side of the slot. The thesis's
     experimental gains (eps 0.9, b 10) take about a minute."""

@@ -96,14 +96,15 @@ def test_profile_file_rejects_unknown_keys(tmp_path):
 
 
 GOOD = 'radius: 1, axle: 1, wheel_diameter: 1, wheel_limit: 1'
-GAINS = 'gains: {eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 0.2}'
+GAINS = 'gains: {eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 0.2, approach_share: 0.9}'
 
 
 def test_default_gains_come_from_the_profiles_file(tmp_path, monkeypatch):
     g = get_profile('generic').gains
-    assert g == {'eps': 0.5, 'b': 60.0, 'k': 1.8, 'v_avoid': 0.25, 'approach': 0.3}     # S4's
+    assert g == {'eps': 0.5, 'b': 60.0, 'k': 1.8, 'v_avoid': 0.25, 'approach': 0.3,
+                 'approach_share': 1.0}     # S4's
     assert get_profile('epuck2').gains == {'eps': 0.5, 'b': 6000.0, 'k': 2.2, 'v_avoid': 0.05,
-                                           'approach': 0.05}     # S4's scaled to the E4 circle
+                                           'approach': 0.05, 'approach_share': 0.8}  # S4's scaled
     p = tmp_path / 'profiles.yaml'
     p.write_text('generic: {%s, %s}\n' % (GOOD, GAINS))
     monkeypatch.setattr(profiles, '_CACHE', {})
@@ -111,7 +112,7 @@ def test_default_gains_come_from_the_profiles_file(tmp_path, monkeypatch):
     other = get_profile('generic')
     c = FormationController(other, None, [])
     assert (c.tracker.eps, c.tracker.b, c.avoider.k, c.avoider.v_nominal) == (0.5, 7.0, 1.1, 0.4)
-    assert c.approach.distance == 0.2
+    assert (c.approach.distance, c.approach.speed) == (0.2, 0.9 * other.max_v)
     a = LimitCycleAvoider.for_profile(other)
     assert (a.k, a.v_nominal) == (1.1, 0.4)
     # a scenario's controller: keys still override the profile's
@@ -121,11 +122,16 @@ def test_default_gains_come_from_the_profiles_file(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize('gains, match', [
-    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 1, kp: 3}',
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 1, approach_share: 1, kp: 3}',
      r"unknown gain key\(s\) \['kp'\]"),
-    ('{eps: 0.5, b: 7, k: 1.1, approach: 1}', r"missing gain key\(s\) \['v_avoid'\]"),
-    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4}', r"missing gain key\(s\) \['approach'\]"),
-    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: -1, approach: 1}', 'v_avoid: expected a finite number > 0'),
+    ('{eps: 0.5, b: 7, k: 1.1, approach: 1, approach_share: 1}',
+     r"missing gain key\(s\) \['v_avoid'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach_share: 1}',
+     r"missing gain key\(s\) \['approach'\]"),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: -1, approach: 1, approach_share: 1}',
+     'v_avoid: expected a finite number > 0'),
+    ('{eps: 0.5, b: 7, k: 1.1, v_avoid: 0.4, approach: 1, approach_share: 1.5}',
+     'approach_share: a share of the top speed, expected at most 1, got 1.5'),
     ('[0.9, 2]', 'expected a mapping'),
 ])
 def test_profile_file_rejects_bad_gains_naming_file_and_key(tmp_path, gains, match):

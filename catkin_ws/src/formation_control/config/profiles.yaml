@@ -43,6 +43,10 @@ epuck2:
     # its top speed, blended into eq. 3.12 from half of it (formation_control.approach): a third
     # of the square's 0.15 m slot spacing
     approach: 0.05
+    # the approach's far-off speed, a share of the top speed (formation_control.approach): 0.8
+    # leaves room to turn; on the crowded square the cases with a standby robot tangled round
+    # a failed leader at the top speed (README "Re-formation")
+    approach_share: 0.8
 generic:
   # The thesis does not name its simulated robot; its 4 m circles need 0.14-0.18 m/s on the
   # slots and more to catch up after a failure: a TurtleBot3-sized robot with headroom.
@@ -73,3 +77,6 @@ generic:
     v_avoid: 0.25
     # a third of the 1 m slot spacing of the S4 rhombus (as the e-puck2's 0.05 m of 0.15 m)
     approach: 0.3
+    # the approach's far-off speed, a share of the top speed: the wheel limit itself (robots
+    # moving up across the team have metres to cover: seven robots losing three, role 6 to 3)
+    approach_share: 1.0

@@ -32,26 +32,31 @@ from .angles import wrap_angle
 
 MODE = 'approaching'   # the controller state's mode while the approach has a share
 NEAR_SHARE = 0.5       # d_near = NEAR_SHARE d_far
-SPEED_SHARE = 0.8      # v_c = SPEED_SHARE of the profile's top speed (room to turn)
+SPEED_SHARE = 0.8      # v_c's default share of the profile's top speed (room to turn)
 HEADING_GAIN = 3.0     # k_psi [1/s]
 
 
 @dataclass
 class Approach:
     """The approach of a robot with top speed ``v_max`` [m/s] beyond ``distance`` [m] (d_far)
-    of its desired point. ``gain`` k [1/s]: the rate the distance closes at near the point
+    of its desired point, closing at v_c = ``speed_share`` v_max far off (config/profiles.yaml
+    ``approach_share``). ``gain`` k [1/s]: the rate the distance closes at near the point
     (default: v_c / d_far, so the speed reaches v_c at d_far)."""
     v_max: float
     distance: float
     gain: float = None
     heading_gain: float = HEADING_GAIN
+    speed_share: float = SPEED_SHARE
 
     def __post_init__(self):
         for name in ('v_max', 'distance'):
             val = getattr(self, name)
             if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0.0):
                 raise ValueError('Approach: %s must be a finite number > 0, got %r' % (name, val))
-        self.speed = SPEED_SHARE * self.v_max
+        if not (isinstance(self.speed_share, (int, float)) and 0.0 < self.speed_share <= 1.0):
+            raise ValueError('Approach: speed_share (approach_share) must be a number in (0, 1], '
+                             'a share of the top speed, got %r' % (self.speed_share,))
+        self.speed = self.speed_share * self.v_max
         self.near = NEAR_SHARE * self.distance
         if self.gain is None:
             self.gain = self.speed / self.distance

@@ -8,7 +8,8 @@ wheels by the same factor, which keeps the path curvature w / v.
 ``gains``: the controllers' defaults for the robot type, under the names of a scenario's
 ``controller:`` keys: eps, b (tracking, eq. 3.12), k (limit-cycle orientation gain, eq. 3.16),
 v_avoid (nominal speed on a limit cycle [m/s]), approach (the distance [m] from the desired posture
-beyond which the robot approaches it forward at its own speed, ``approach``). A scenario's
+beyond which the robot approaches it forward at its own speed, ``approach``), approach_share (that
+speed, a share of the top speed, in (0, 1]). A scenario's
 ``controller:`` overrides them (``approach: 0``: tracking alone, the thesis).
 
 ``min_distance_margin``: the profile's one distance bound, ``min_distance`` = 2 Rr + this margin
@@ -31,7 +32,7 @@ from formation_control import kinematics
 from formation_control.paths import PROFILES_FILE
 from formation_control.safety import STOP_GAP
 
-GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid', 'approach')
+GAIN_KEYS = ('eps', 'b', 'k', 'v_avoid', 'approach', 'approach_share')
 REVERSE_DISTANCE = 0.5   # [m] reverse_distance of a profile without the key (generic scale)
 
 
@@ -118,6 +119,9 @@ def _gains(name, g, source):
         if isinstance(val, bool) or not isinstance(val, (int, float)) \
                 or not math.isfinite(val) or val <= 0.0:
             raise ValueError('%s.%s: expected a finite number > 0, got %r' % (where, k, val))
+    if g['approach_share'] > 1.0:
+        raise ValueError('%s.approach_share: a share of the top speed, expected at most 1, got %r'
+                         % (where, g['approach_share']))
     return {k: float(g[k]) for k in GAIN_KEYS}
 
 

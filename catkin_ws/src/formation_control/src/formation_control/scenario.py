@@ -26,7 +26,8 @@ TOP_KEYS = {'name', 'description', 'robots', 'profile', 'formation', 'trajectory
             'controller', 'sim', 'role_manager', 'seed', 'camera', 'parking'}
 REQUIRED = ('name', 'robots', 'trajectory', 'duration')
 CONTROLLER_KEYS = {'eps', 'b', 'k', 'delta', 'eps_c', 'hysteresis', 'v_avoid', 'pose_timeout',
-                   'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain', 'approach'}
+                   'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain', 'approach',
+                   'approach_share'}
 SIM_KEYS = {'speedup', 'clock_period', 'physics_rate', 'pose_rate', 'ground_truth_rate',
             'cmd_timeout', 'watchdog', 'pose_noise_xy', 'pose_noise_theta_deg', 'pose_latency',
             'pose_dropout', 'wheel_bias_std', 'wheel_factor_std', 'accel_limit', 'bounds'}
