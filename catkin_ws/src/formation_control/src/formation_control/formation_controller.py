@@ -71,8 +71,8 @@ class FormationController:
         self.tracker = TrackingController(eps=g['eps'], b=g['b'])
         # far from the desired posture: forward at the profile's speed (approach.py); 0: off
         d = g.get('approach') or 0.0
-        self.approach = (approach_mod.Approach(profile.max_v, float(d),
-                                               speed_share=float(g['approach_share'])) if d else None)
+        self.approach = None if not d else approach_mod.Approach(
+            profile.max_v, float(d), speed_share=float(g['approach_share']))
         # where it waits on standby (parking.py), and the approach that takes it there
         self.parking = parking
         self.parker = approach_mod.Approach(profile.max_v, PARK_APPROACH * profile.radius)

@@ -355,6 +355,11 @@ def parse(data, source='<string>', formations_file=None):
                           ('role_manager', ROLE_MANAGER_KEYS)):
         if sect in data:
             check_keys(source, sect, data[sect], allowed)
+    share = (data.get('controller') or {}).get('approach_share')
+    if share is not None and number(source, 'controller.approach_share', share,
+                                    positive=True) > 1.0:
+        fail(source, 'controller.approach_share', 'a share of the top speed, got %r' % (share,),
+             'give a number in (0, 1] (1: the wheel limit)')
     scn = Scenario(
         name=str(data['name']), robots=list(robots), profile=profile_name, slots=slots,
         trajectory=dict(traj), mode=mode, rotate_period=period, localization=loc,
