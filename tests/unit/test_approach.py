@@ -23,11 +23,11 @@ def ref_at(x, y, theta, v=0.014, w=0.0):
     return Reference(x=x, y=y, theta=theta, v=v, w=w, v_dot=0.0, w_dot=0.0)
 
 
-def run_follower(gains, pose, t_end, t0=100.0):
-    """A follower of a perfect leader on the E4 circle (e-puck2) from ``pose``; returns the
-    times, slot distances and commands of every tick."""
-    fc = FormationController(EPUCK, make_trajectory(E4_CIRCLE), [SLOT], gains)
-    traj, t, rows = make_trajectory(E4_CIRCLE), t0, []
+def run_follower(gains, pose, t_end, t0=100.0, profile=EPUCK, circle=E4_CIRCLE, slot=SLOT):
+    """A follower of a perfect leader on ``circle`` (default E4's, e-puck2) from ``pose``;
+    returns the times, slot distances and commands of every tick."""
+    fc = FormationController(profile, make_trajectory(circle), [slot], gains)
+    traj, t, rows = make_trajectory(circle), t0, []
     while t < t0 + t_end:
         r = traj.sample(t)
         out = fc.step(t, pose, 1, LeaderState(r.x, r.y, r.theta, r.v, r.w, 0.0, 0.0), t)
@@ -45,10 +45,10 @@ def settled(rows, tol):
     return None
 
 
-def slot_pose(offset, heading_offset=0.0, t0=100.0):
+def slot_pose(offset, heading_offset=0.0, t0=100.0, profile=EPUCK, circle=E4_CIRCLE, slot=SLOT):
     """A pose ``offset`` (dx, dy) [m] from the slot at t0, heading the slot's + offset."""
-    fc = FormationController(EPUCK, make_trajectory(E4_CIRCLE), [SLOT], {'approach': 0})
-    r = make_trajectory(E4_CIRCLE).sample(t0)
+    fc = FormationController(profile, make_trajectory(circle), [slot], {'approach': 0})
+    r = make_trajectory(circle).sample(t0)
     s = fc.desired(t0, 1, LeaderState(r.x, r.y, r.theta, r.v, r.w, 0.0, 0.0), t0)
     return (s.x + offset[0], s.y + offset[1], s.theta + heading_offset)
 
@@ -87,27 +87,18 @@ def test_the_generic_approach_closes_at_the_top_speed_far_off():
     """Generic scale (config/profiles.yaml approach_share 1.0): a robot 3 m beside its slot on
     the S4 circle (a robot moving up across the V of s7_lose_three) drives at the wheel limit
     and is within 5 cm in 11.2 s, against 13.2 s at 80 % of it (the e-puck2's share)."""
-    gen = get_profile('generic')
-    circle = {'type': 'circle', 'center': [0.0, 0.0], 'radius': 4.0, 'period': 180}
-    slot = Slot(1.0, math.radians(180))
+    s4 = dict(profile=get_profile('generic'), slot=Slot(1.0, math.radians(180)),
+              circle={'type': 'circle', 'center': [0.0, 0.0], 'radius': 4.0, 'period': 180})
+    s = slot_pose((0.0, 0.0), **s4)
+    pose = (s[0] - 3.0 * math.sin(s[2]), s[1] + 3.0 * math.cos(s[2]), s[2])   # 3 m to its left
 
     def settle(gains):
-        traj = make_trajectory(circle)
-        fc = FormationController(gen, traj, [slot], gains)
-        r = traj.sample(100.0)
-        s = fc.desired(100.0, 1, LeaderState(r.x, r.y, r.theta, r.v, r.w, 0.0, 0.0), 100.0)
-        pose, t, rows = (s.x - 3.0 * math.sin(s.theta), s.y + 3.0 * math.cos(s.theta),
-                         s.theta), 100.0, []
-        while t < 140.0:
-            r = traj.sample(t)
-            out = fc.step(t, pose, 1, LeaderState(r.x, r.y, r.theta, r.v, r.w, 0.0, 0.0), t)
-            rows.append((t - 100.0, math.hypot(out.ref.x - pose[0], out.ref.y - pose[1]),
-                         out.v, out.w, out.mode))
-            pose, t = integrate_unicycle(*pose, out.v, out.w, DT), t + DT
+        rows = run_follower(gains, pose, 40.0, **s4)
         return settled(rows, 0.05), max(row[2] for row in rows)
 
     (t_top, v_top), (t_share, v_share) = settle({}), settle({'approach_share': 0.8})
-    assert v_top > 0.999 * gen.max_v and v_share < 0.95 * gen.max_v, (v_top, v_share)
+    v_max = s4['profile'].max_v
+    assert v_top > 0.999 * v_max and v_share < 0.95 * v_max, (v_top, v_share)
     assert t_top < 12.0 and t_top < 0.9 * t_share, (t_top, t_share)
 
 

@@ -16,7 +16,8 @@ The approach steers to the desired point p_d as it moves (velocity vd along thd)
 
 so the robot turns towards the point and drives forward (never backwards: with the point behind
 it turns on the spot first); u's feedback part closes the distance at v_c far away (a share of
-the top speed: config/profiles.yaml ``approach_share``) and at the rate k near. The command is blended with the tracking controller's by the distance:
+the top speed: config/profiles.yaml ``approach_share``) and at the rate k near. The command is
+blended with the tracking controller's by the distance:
 
     lam = clip((d - d_near) / (d_far - d_near), 0, 1),   cmd = lam approach + (1 - lam) tracking
 
