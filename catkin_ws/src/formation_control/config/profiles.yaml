@@ -39,9 +39,9 @@ epuck2:
     # follower's failure, 1 cm: 14.8 s with 0.03, 13.9 s with 0.05; with 0.08 a robot moving up
     # a role kept station on a cycle beside a team-mate for good)
     v_avoid: 0.05
-    # beyond this distance [m] from its desired posture a robot drives forward to it at 80 % of
-    # its top speed, blended into eq. 3.12 from half of it (formation_control.approach): a third
-    # of the square's 0.15 m slot spacing
+    # beyond this distance [m] from its desired posture a robot drives forward to it at
+    # approach_share of its top speed, blended into eq. 3.12 from half of it
+    # (formation_control.approach): a third of the square's 0.15 m slot spacing
     approach: 0.05
     # the approach's far-off speed, a share of the top speed (formation_control.approach): 0.8
     # leaves room to turn; on the crowded square the cases with a standby robot tangled round
