@@ -159,10 +159,13 @@ def test_kill_and_launch_events_run_in_paused_time(ros_env, tmp_path):
     assert report(tmp_path)['passed']
 
 
-def test_bad_scenario_stops_before_anything_starts(ros_env, tmp_path):
-    res = run_scenario(ros_env, os.path.join(DATA, 'bad_unknown_key.yaml'), tmp_path, timeout=60)
-    assert res.returncode == 2
-    assert 'bad_unknown_key.yaml' in res.stderr and 'colour' in res.stderr
+@pytest.mark.parametrize('name,key', [('bad_unknown_key.yaml', 'colour'),
+                                      ('bad_gains.yaml', "controller.eps: expected a number"),
+                                      ('bad_sim.yaml', 'sim.physics_rate: must be positive')])
+def test_bad_scenario_stops_before_anything_starts(ros_env, tmp_path, name, key):
+    res = run_scenario(ros_env, os.path.join(DATA, name), tmp_path, timeout=60)
+    assert res.returncode == 2, res.stdout + res.stderr
+    assert name in res.stderr and key in res.stderr, res.stderr
     assert 'Fix:' in res.stderr
     assert not os.path.exists(tmp_path / 'logs')     # no master, no launch
 

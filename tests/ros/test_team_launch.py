@@ -108,6 +108,8 @@ def roslaunch(ros, launch, *args, dump=False):
      'given'),
     ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'camera_bad.yaml')],
      "camera_bad.yaml: camera.resolution: expected [width, height] in pixels, got [1920]"),
+    ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'bad_gains.yaml')],
+     "bad_gains.yaml: controller.eps: expected a number, got 'fast'. Fix:"),
     ('robot.launch', ['robot:=robot9'], 'team.launch: robot:=robot9: not in the team robot0 '
      'robot1 robot2 robot3. Fix: give one of them'),
 ])

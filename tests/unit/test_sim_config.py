@@ -2,6 +2,7 @@
 import math
 
 import pytest
+import yaml
 
 from formation_control import scenario as sc
 from formation_control.profiles import get_profile
@@ -173,3 +174,30 @@ def test_the_runners_clock_period_only_with_the_outputs_in_ideal_localization_in
     assert runner_clock_period(s4, 'hil', '') == CLOCK_PERIOD
     s4.sim['clock_period'] = 0.05                                           # the scenario's
     assert runner_clock_period(s4, 'true', '') == 0.05
+
+
+@pytest.mark.parametrize('sim,words', [
+    ({'physics_rate': -1}, ['sim.physics_rate', 'must be positive, got -1']),
+    ({'speedup': 'fast'}, ['sim.speedup', "expected a number, got 'fast'"]),
+    ({'bounds': [1, 2]}, ['sim.bounds', 'expected [xmin, ymin, xmax, ymax]']),
+    ({'watchdog': 'maybe'}, ['sim.watchdog', 'expected true or false']),
+])
+def test_a_scenarios_bad_sim_value_is_refused_naming_the_file_and_the_key(tmp_path, sim, words):
+    """run_scenario checks the sim: section as /sim will read it, before anything starts."""
+    p = tmp_path / 'bad_sim.yaml'
+    p.write_text(yaml.safe_dump({'name': 'x', 'robots': ['robot0'], 'duration': 10, 'sim': sim,
+                                 'trajectory': {'type': 'circle', 'center': [0, 0],
+                                                'radius': 4.0, 'period': 180}}))
+    with pytest.raises(sc.ScenarioError) as e:
+        SimConfig.check_scenario(sc.load(str(p)))
+    msg = str(e.value)
+    assert msg.startswith(str(p)) and 'Fix:' in msg and 'leave' in msg
+    for w in words:
+        assert w in msg
+
+
+def test_a_good_sim_section_passes_the_check():
+    cfg = SimConfig.check_scenario(sc.parse(
+        {'name': 'x', 'robots': ['robot0'], 'duration': 10, 'sim': {'speedup': 5},
+         'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180}}))
+    assert cfg.speedup == 5.0

@@ -14,6 +14,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
+from formation_control.formation_controller import FormationController
 from formation_control.paths import FORMATIONS_FILE, SCENARIO_DIR
 from formation_control.posture import LeaderState, desired_posture, slot_position
 from formation_control.profiles import get_profile
@@ -25,9 +26,12 @@ TOP_KEYS = {'name', 'description', 'robots', 'profile', 'formation', 'trajectory
             'localization', 'initial_poses', 'obstacles', 'events', 'expect', 'duration',
             'controller', 'sim', 'role_manager', 'seed', 'camera', 'parking'}
 REQUIRED = ('name', 'robots', 'trajectory', 'duration')
-CONTROLLER_KEYS = {'eps', 'b', 'k', 'delta', 'eps_c', 'hysteresis', 'v_avoid', 'pose_timeout',
-                   'heartbeat_rate', 'literal_avoidance', 'stop_gap', 'brake_gain', 'approach',
-                   'approach_share'}
+# the controller: section's values: > 0, >= 0 (approach 0: off), a share in (0, 1], a flag
+CONTROLLER_POSITIVE = ('eps', 'b', 'k', 'delta', 'eps_c', 'v_avoid', 'pose_timeout',
+                       'heartbeat_rate', 'brake_gain')
+CONTROLLER_NON_NEGATIVE = ('hysteresis', 'stop_gap', 'approach')
+CONTROLLER_KEYS = set(CONTROLLER_POSITIVE + CONTROLLER_NON_NEGATIVE
+                      + ('approach_share', 'literal_avoidance'))
 SIM_KEYS = {'speedup', 'clock_period', 'physics_rate', 'pose_rate', 'ground_truth_rate',
             'cmd_timeout', 'watchdog', 'pose_noise_xy', 'pose_noise_theta_deg', 'pose_latency',
             'pose_dropout', 'wheel_bias_std', 'wheel_factor_std', 'accel_limit', 'bounds'}
@@ -166,6 +170,33 @@ def _parse_slots(source, formation, profile, formations_file=None):
                                                              profile.name),
                       'move the slots apart (larger l or bearings further apart)')
     return slots
+
+
+def _check_controller(source, section, profile):
+    """The values of a scenario's ``controller:`` section (its keys are checked already): each
+    one alone, then together by building the controller's cores with them, whose own checks
+    hold what no value alone can (eq. 3.19: eps_c < delta), so that a bad value stops the
+    run at load and not a controller node at its start."""
+    for key, value in section.items():
+        where = 'controller.' + key
+        if key == 'literal_avoidance':
+            if not isinstance(value, bool):
+                fail(source, where, 'expected true or false, got %r' % (value,),
+                     'true: the printed algorithm; false (the default): README "Design notes"')
+        elif key == 'approach_share':
+            if number(source, where, value, positive=True) > 1.0:
+                fail(source, where, 'a share of the top speed, got %r' % (value,),
+                     'give a number in (0, 1] (1: the wheel limit)')
+        elif number(source, where, value) < 0.0 or (key in CONTROLLER_POSITIVE and value == 0):
+            fail(source, where, 'must be %s, got %r' % (
+                '> 0' if key in CONTROLLER_POSITIVE else '>= 0', value),
+                 'give a %s number, or leave %s out for its default (README "Scenario files")'
+                 % ('positive' if key in CONTROLLER_POSITIVE else 'non-negative', key))
+    try:
+        FormationController(profile, None, [], section)
+    except ValueError as e:
+        fail(source, 'controller', str(e), 'change the values it names (README "Scenario '
+             'files": the controller keys and their defaults)')
 
 
 def _parse_mode(source, mode):
@@ -355,11 +386,10 @@ def parse(data, source='<string>', formations_file=None):
                           ('role_manager', ROLE_MANAGER_KEYS)):
         if sect in data:
             check_keys(source, sect, data[sect], allowed)
-    share = (data.get('controller') or {}).get('approach_share')
-    if share is not None and number(source, 'controller.approach_share', share,
-                                    positive=True) > 1.0:
-        fail(source, 'controller.approach_share', 'a share of the top speed, got %r' % (share,),
-             'give a number in (0, 1] (1: the wheel limit)')
+    _check_controller(source, data.get('controller') or {}, profile)
+    failure_timeout = (data.get('role_manager') or {}).get('failure_timeout')
+    if failure_timeout is not None:
+        number(source, 'role_manager.failure_timeout', failure_timeout, positive=True)
     scn = Scenario(
         name=str(data['name']), robots=list(robots), profile=profile_name, slots=slots,
         trajectory=dict(traj), mode=mode, rotate_period=period, localization=loc,

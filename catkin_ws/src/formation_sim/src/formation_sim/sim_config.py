@@ -47,6 +47,7 @@ Options (private parameters of /sim; lengths m, times s of simulated time unless
       drivers'). Needs a stepper robot profile (epuck2).
 """
 import math
+import re
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
@@ -54,6 +55,7 @@ import yaml
 
 from formation_control.camera_setup import camera_setup, team_tags
 from formation_control.profiles import get_profile
+from formation_control.schema import ScenarioError, fail
 from formation_control.team import team_from_params
 from formation_sim.world import DiscObstacle, WheelNoise, World
 
@@ -235,6 +237,23 @@ class SimConfig:
             sync_timeout=_number('sync_timeout', own('sync_timeout', 1.0)),
             driver_status=_flag('driver_status', own('driver_status', True)) and not hil,
             hil=hil, camera=camera, tags=tags)
+
+    @classmethod
+    def check_scenario(cls, scn):
+        """The simulator's options as the scenario ``scn`` alone gives them (its ``sim:``
+        section, no parameters), read as /sim will read them; a bad value raises a
+        ScenarioError naming the file and the key (run_scenario: before anything starts)."""
+        try:
+            return cls.from_params(lambda name, default=None: default, scn)
+        except ScenarioError:
+            raise
+        except ValueError as e:
+            key = re.match(r'~(\w+): (.*)', str(e), re.S)
+            if key is None:
+                raise
+            fail(scn.source, 'sim.' + key.group(1), key.group(2),
+                 'correct it, or leave %s out for its default (README "Scenario files")'
+                 % key.group(1))
 
     def make_world(self):
         """The physics (formation_sim.world.World) of this configuration."""
