@@ -187,11 +187,13 @@ def _check_controller(source, section, profile):
             if number(source, where, value, positive=True) > 1.0:
                 fail(source, where, 'a share of the top speed, got %r' % (value,),
                      'give a number in (0, 1] (1: the wheel limit)')
-        elif number(source, where, value) < 0.0 or (key in CONTROLLER_POSITIVE and value == 0):
-            fail(source, where, 'must be %s, got %r' % (
-                '> 0' if key in CONTROLLER_POSITIVE else '>= 0', value),
-                 'give a %s number, or leave %s out for its default (README "Scenario files")'
-                 % ('positive' if key in CONTROLLER_POSITIVE else 'non-negative', key))
+        else:
+            positive = key in CONTROLLER_POSITIVE
+            x = number(source, where, value)
+            if x < 0.0 or (positive and x == 0.0):
+                fail(source, where, 'must be %s, got %r' % ('> 0' if positive else '>= 0', value),
+                     'give a %s number, or leave %s out for its default (README "Scenario '
+                     'files")' % ('positive' if positive else 'non-negative', key))
     try:
         FormationController(profile, None, [], section)
     except ValueError as e:
