@@ -5,9 +5,10 @@ STAMP := catkin_ws/devel/setup.bash
 # Debian's ROS lives in /usr/bin/python3; the venv (system site packages) adds the pins.
 RUN := source catkin_ws/devel/setup.bash && PATH=$(CURDIR)/$(VENV)/bin:/usr/bin:$$PATH
 PYTEST_ARGS ?=
-# make test's workers (pytest-xdist): the scenario runs hold simulated time in lockstep and wait
-# for each other's processes, so two of them share the two cores (README "Tests")
-JOBS ?= 2
+# make test's workers (pytest-xdist): a scenario run holds simulated time in lockstep, so its
+# processes wait for each other and one run alone keeps about 1.4 of the 2 cores busy; three
+# runs at once fill them (README "Tests": 25.7 min against 29.7 min at two, fresh clones in turn)
+JOBS ?= 3
 
 .PHONY: setup test test-unit test-ros bench demo soak scenarios check-bag clean
 SEED ?= 1
