@@ -114,7 +114,15 @@ def test_initial_poses_from_yaml_or_a_mapping(scn):
     ({'sync': 'maybe'}, '~sync'), ({'bounds': [1, 2]}, '~bounds'),
     ({'initial_poses': '{robot0: {y: 1}}'}, '~initial_poses'),
     ({'initial_poses': '[1, 2]'}, '~initial_poses'), ({'initial_poses': '{a: [}'}, 'YAML'),
-    ({'profile': 'tank'}, 'tank'), ({'clock_period': -0.01}, '~clock_period')])
+    ({'profile': 'tank'}, 'tank'), ({'clock_period': -0.01}, '~clock_period'),
+    # a negative noise level stopped the simulator mid-run (numpy's normal), a dropout of 1 or
+    # more dropped every pose without a word
+    ({'speedup': -2}, '~speedup: must be >= 0'), ({'pose_noise_xy': -0.01}, '~pose_noise_xy'),
+    ({'pose_noise_theta_deg': float('nan')}, '~pose_noise_theta_deg: must be >= 0'),
+    ({'wheel_bias_std': -1}, '~wheel_bias_std'), ({'wheel_factor_std': -1}, '~wheel_factor_std'),
+    ({'pose_latency': -0.1}, '~pose_latency'),
+    ({'pose_dropout': 1.0}, r'~pose_dropout: a probability per sample in \[0, 1\)'),
+    ({'cmd_timeout': 0}, '~cmd_timeout: must be positive')])
 def test_bad_values_are_refused_naming_the_parameter(given, words):
     with pytest.raises(ValueError, match=words):
         config(**given)
@@ -181,6 +189,7 @@ def test_the_runners_clock_period_only_with_the_outputs_in_ideal_localization_in
     ({'speedup': 'fast'}, ['sim.speedup', "expected a number, got 'fast'"]),
     ({'bounds': [1, 2]}, ['sim.bounds', 'expected [xmin, ymin, xmax, ymax]']),
     ({'watchdog': 'maybe'}, ['sim.watchdog', 'expected true or false']),
+    ({'pose_dropout': 1.5}, ['sim.pose_dropout', 'a probability per sample in [0, 1), got 1.5']),
 ])
 def test_a_scenarios_bad_sim_value_is_refused_naming_the_file_and_the_key(tmp_path, sim, words):
     """run_scenario checks the sim: section as /sim will read it, before anything starts."""

@@ -181,6 +181,12 @@ class SimConfig:
         def num(name, default):
             return _number(name, opt(name, default))
 
+        def at_least_zero(name, default):   # a speed-up, a noise level, a latency
+            value = num(name, default)
+            if not value >= 0:
+                raise ValueError('~%s: must be >= 0, got %r' % (name, value))
+            return value
+
         def period(name, default):    # from a rate [Hz], which must be positive
             rate = num(name, default)
             if not rate > 0:
@@ -212,22 +218,29 @@ class SimConfig:
             camera = camera_setup(scn, profile, tags)
         accel = _optional('accel_limit', opt('accel_limit', None))
         bounds = _optional('bounds', opt('bounds', None))
+        dropout = num('pose_dropout', 0.0)
+        if not 0 <= dropout < 1:
+            raise ValueError('~pose_dropout: a probability per sample in [0, 1), got %r' % dropout)
+        cmd_timeout = num('cmd_timeout', 0.5)
+        if not cmd_timeout > 0:
+            raise ValueError('~cmd_timeout: must be positive (watchdog: false turns the '
+                             'watchdog off), got %r' % cmd_timeout)
         if bounds is not None and len(bounds) != 4:
             raise ValueError('~bounds: expected [xmin, ymin, xmax, ymax], got %r' % (bounds,))
         return cls(
             robots=names, profile=profile,
             initial_poses=initial_poses(names, own('initial_poses', {}), scn, profile.radius),
             obstacles=[tuple(o) for o in (scn.obstacles if scn else [])],
-            localization=localization, speedup=num('speedup', 1.0),
+            localization=localization, speedup=at_least_zero('speedup', 1.0),
             dt=period('physics_rate', 100.0), clock_period=clock_period,
             ground_truth_period=period('ground_truth_rate', 30.0),
             pose_period=period('pose_rate', 30.0),
-            cmd_timeout=num('cmd_timeout', 0.5) if watchdog and not hil else None,
-            pose_noise_xy=num('pose_noise_xy', 0.0),
-            pose_noise_theta=math.radians(num('pose_noise_theta_deg', 0.0)),
-            pose_latency=num('pose_latency', 0.0), pose_dropout=num('pose_dropout', 0.0),
-            wheel_bias_std=num('wheel_bias_std', 0.0),
-            wheel_factor_std=num('wheel_factor_std', 0.0),
+            cmd_timeout=cmd_timeout if watchdog and not hil else None,
+            pose_noise_xy=at_least_zero('pose_noise_xy', 0.0),
+            pose_noise_theta=math.radians(at_least_zero('pose_noise_theta_deg', 0.0)),
+            pose_latency=at_least_zero('pose_latency', 0.0), pose_dropout=dropout,
+            wheel_bias_std=at_least_zero('wheel_bias_std', 0.0),
+            wheel_factor_std=at_least_zero('wheel_factor_std', 0.0),
             seed=_number('seed', own('seed', scn.seed if scn else 0), int),
             accel_limit=None if accel is None else _number('accel_limit', accel),
             bounds=None if bounds is None else tuple(_number('bounds', b) for b in bounds),
