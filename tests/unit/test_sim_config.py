@@ -6,7 +6,8 @@ import yaml
 
 from formation_control import scenario as sc
 from formation_control.profiles import get_profile
-from formation_sim.sim_config import SimConfig, initial_poses, load_scenario, robot_names
+from formation_sim.sim_config import (OptionError, SimConfig, initial_poses, load_scenario,
+                                      robot_names)
 
 SCENARIO = {'name': 'x', 'robots': ['a', 'b'], 'formation': 'rhombus', 'profile': 'epuck2',
             'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180},
@@ -124,8 +125,12 @@ def test_initial_poses_from_yaml_or_a_mapping(scn):
     ({'pose_dropout': 1.0}, r'~pose_dropout: a probability per sample in \[0, 1\)'),
     ({'cmd_timeout': 0}, '~cmd_timeout: must be positive')])
 def test_bad_values_are_refused_naming_the_parameter(given, words):
-    with pytest.raises(ValueError, match=words):
+    with pytest.raises(ValueError, match=words) as e:
         config(**given)
+    (key,) = given
+    if key != 'profile':   # (the profiles' own error, which names the file)
+        # the option travels with the error: check_scenario names the scenario's sim.<key>
+        assert isinstance(e.value, OptionError) and e.value.name == key
 
 
 def test_load_scenario_only_when_given():

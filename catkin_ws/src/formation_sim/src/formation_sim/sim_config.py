@@ -47,7 +47,6 @@ Options (private parameters of /sim; lengths m, times s of simulated time unless
       drivers'). Needs a stepper robot profile (epuck2).
 """
 import math
-import re
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
@@ -55,11 +54,20 @@ import yaml
 
 from formation_control.camera_setup import camera_setup, team_tags
 from formation_control.profiles import get_profile
-from formation_control.schema import ScenarioError, fail
+from formation_control.schema import fail
 from formation_control.team import team_from_params
 from formation_sim.world import DiscObstacle, WheelNoise, World
 
 LOCALIZATIONS = ('ideal', 'camera', 'none')
+
+
+class OptionError(ValueError):
+    """A bad value of the simulator's option ``name`` (its parameter ``~name``, or the
+    scenario's ``sim.name``): ``problem`` says what is wrong."""
+
+    def __init__(self, name, problem):
+        super().__init__('~%s: %s' % (name, problem))
+        self.name, self.problem = name, problem
 
 
 def not_given(value):
@@ -83,7 +91,7 @@ def load_team(get_param):
 def robot_names(value):
     """Robot names from a count (int or digits: robot0..), 'a b c' / 'a,b,c', or a list."""
     if isinstance(value, bool):
-        raise ValueError('~robots: expected a count or names, got %r' % (value,))
+        raise OptionError('robots', 'expected a count or names, got %r' % (value,))
     if isinstance(value, int) or (isinstance(value, str) and value.strip().isdigit()):
         return ['robot%d' % i for i in range(int(value))]
     if isinstance(value, str):
@@ -95,7 +103,7 @@ def _number(name, value, kind=float):
     try:
         return kind(value)
     except (TypeError, ValueError):
-        raise ValueError('~%s: expected a number, got %r' % (name, value)) from None
+        raise OptionError(name, 'expected a number, got %r' % (value,)) from None
 
 
 def _flag(name, value):
@@ -105,7 +113,7 @@ def _flag(name, value):
             return True
         if word in ('false', '0', 'no', 'off'):
             return False
-        raise ValueError('~%s: expected true or false, got %r' % (name, value))
+        raise OptionError(name, 'expected true or false, got %r' % (value,))
     return bool(value)
 
 
@@ -115,7 +123,7 @@ def _yaml(name, value):
     try:
         return yaml.safe_load(value)
     except yaml.YAMLError as e:
-        raise ValueError('~%s: not YAML (%s): %r' % (name, e.__class__.__name__, value)) from None
+        raise OptionError(name, 'not YAML (%s): %r' % (e.__class__.__name__, value)) from None
 
 
 def _optional(name, value):
@@ -167,7 +175,7 @@ class SimConfig:
     def from_params(cls, get_param, scenario=None, roster=None):
         """The configuration from ``get_param(name, default)`` (like rospy.get_param, private
         names '~x'), the Scenario (or None) and its roster (or None: the robots' tags then
-        from the profile). Raises ValueError for a bad value."""
+        from the profile). Raises OptionError (a ValueError) for a bad value."""
         scn = scenario
         sim = scn.sim if scn else {}
 
@@ -184,49 +192,50 @@ class SimConfig:
         def at_least_zero(name, default):   # a speed-up, a noise level, a latency
             value = num(name, default)
             if not value >= 0:
-                raise ValueError('~%s: must be >= 0, got %r' % (name, value))
+                raise OptionError(name, 'must be >= 0, got %r' % value)
             return value
 
         def period(name, default):    # from a rate [Hz], which must be positive
             rate = num(name, default)
             if not rate > 0:
-                raise ValueError('~%s: must be positive, got %r' % (name, rate))
+                raise OptionError(name, 'must be positive, got %r' % rate)
             return 1.0 / rate
 
         clock_period = num('clock_period', 0.01)
         if not clock_period >= 0:
-            raise ValueError('~clock_period: must be positive, or 0 for /clock with the '
-                             'outputs only; got %r' % clock_period)
+            raise OptionError('clock_period', 'must be positive, or 0 for /clock with the '
+                              'outputs only; got %r' % clock_period)
         profile = get_profile(own('profile', scn.profile if scn else 'generic'))
         names = list(scn.robots) if scn else robot_names(own('robots', 4))
         localization = str(own('localization', scn.localization if scn else 'ideal')).strip()
         if localization not in LOCALIZATIONS:
-            raise ValueError('~localization: unknown value %r; use one of %s'
-                             % (localization, ' | '.join(LOCALIZATIONS)))
+            raise OptionError('localization', 'unknown value %r; use one of %s'
+                              % (localization, ' | '.join(LOCALIZATIONS)))
         watchdog = _flag('watchdog', opt('watchdog', True))
         hil = _flag('hil', own('hil', False))
         if hil and not profile.steps_per_rev:
-            raise ValueError('~hil: the firmware emulators speak e-puck2, but the robot profile is '
-                             '%r. Fix: profile: epuck2 in the scenario, or sim:=true'
-                             % profile.name)
+            raise OptionError('hil', 'the firmware emulators speak e-puck2, but the robot '
+                              'profile is %r. Fix: profile: epuck2 in the scenario, or sim:=true'
+                              % profile.name)
         camera = tags = None
         if localization == 'camera':
             if scn is None:
-                raise ValueError('~localization camera: the camera and the tags come from a '
-                                 'scenario (its camera: key). Fix: give ~scenario')
+                raise OptionError('localization', 'camera: the camera and the tags come from '
+                                  'a scenario (its camera: key). Fix: give ~scenario')
             tags = team_tags(scn, profile, roster)
             camera = camera_setup(scn, profile, tags)
         accel = _optional('accel_limit', opt('accel_limit', None))
         bounds = _optional('bounds', opt('bounds', None))
         dropout = num('pose_dropout', 0.0)
         if not 0 <= dropout < 1:
-            raise ValueError('~pose_dropout: a probability per sample in [0, 1), got %r' % dropout)
+            raise OptionError('pose_dropout',
+                              'a probability per sample in [0, 1), got %r' % dropout)
         cmd_timeout = num('cmd_timeout', 0.5)
         if not cmd_timeout > 0:
-            raise ValueError('~cmd_timeout: must be positive (watchdog: false turns the '
-                             'watchdog off), got %r' % cmd_timeout)
+            raise OptionError('cmd_timeout', 'must be positive (watchdog: false turns the '
+                              'watchdog off), got %r' % cmd_timeout)
         if bounds is not None and len(bounds) != 4:
-            raise ValueError('~bounds: expected [xmin, ymin, xmax, ymax], got %r' % (bounds,))
+            raise OptionError('bounds', 'expected [xmin, ymin, xmax, ymax], got %r' % (bounds,))
         return cls(
             robots=names, profile=profile,
             initial_poses=initial_poses(names, own('initial_poses', {}), scn, profile.radius),
@@ -258,15 +267,10 @@ class SimConfig:
         ScenarioError naming the file and the key (run_scenario: before anything starts)."""
         try:
             return cls.from_params(lambda name, default=None: default, scn)
-        except ScenarioError:
-            raise
-        except ValueError as e:
-            key = re.match(r'~(\w+): (.*)', str(e), re.S)
-            if key is None:
-                raise
-            fail(scn.source, 'sim.' + key.group(1), key.group(2),
+        except OptionError as e:
+            fail(scn.source, 'sim.' + e.name, e.problem,
                  'correct it, or leave %s out for its default (README "Scenario files")'
-                 % key.group(1))
+                 % e.name)
 
     def make_world(self):
         """The physics (formation_sim.world.World) of this configuration."""
@@ -283,13 +287,14 @@ def initial_poses(names, given, scenario=None, radius=0.0):
     four radii ``radius``."""
     given = _yaml('initial_poses', given) or {}
     if not isinstance(given, dict):
-        raise ValueError('~initial_poses: expected {robot: {x, y, theta_deg}}, got %r' % (given,))
+        raise OptionError('initial_poses',
+                          'expected {robot: {x, y, theta_deg}}, got %r' % (given,))
     poses = []
     for k, name in enumerate(names):
         if name in given:
             p = given[name]
             if not isinstance(p, dict) or 'x' not in p or 'y' not in p:
-                raise ValueError('~initial_poses: %s needs x and y, got %r' % (name, p))
+                raise OptionError('initial_poses', '%s needs x and y, got %r' % (name, p))
             poses.append((_number('initial_poses', p['x']), _number('initial_poses', p['y']),
                           math.radians(_number('initial_poses', p.get('theta_deg', 0)))))
         elif scenario is not None:
