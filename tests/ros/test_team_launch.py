@@ -110,6 +110,11 @@ def roslaunch(ros, launch, *args, dump=False):
      "camera_bad.yaml: camera.resolution: expected [width, height] in pixels, got [1920]"),
     ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'bad_gains.yaml')],
      "bad_gains.yaml: controller.eps: expected a number, got 'fast'. Fix:"),
+    # /sim's own options, read by its parser (check_sim) before any node starts
+    ('team.launch', ['scenario:=%s' % os.path.join(DATA, 'bad_sim.yaml')],
+     'bad_sim.yaml: sim.physics_rate: must be positive, got -100.0. Fix:'),
+    ('team.launch', ['speedup:=fast'], "team.launch: speedup:=fast: expected a number, got "
+     "'fast'. Fix: correct it, or leave it out for the scenario's value"),
     ('robot.launch', ['robot:=robot9'], 'team.launch: robot:=robot9: not in the team robot0 '
      'robot1 robot2 robot3. Fix: give one of them'),
 ])
