@@ -215,3 +215,25 @@ def test_a_good_sim_section_passes_the_check():
         {'name': 'x', 'robots': ['robot0'], 'duration': 10, 'sim': {'speedup': 5},
          'trajectory': {'type': 'circle', 'center': [0, 0], 'radius': 4.0, 'period': 180}}))
     assert cfg.speedup == 5.0
+
+
+def test_check_scenario_tells_a_bad_parameter_from_a_bad_file_value(tmp_path):
+    """check_sim reads team.launch's arguments over the file in one pass: a bad argument is the
+    argument's OptionError, a bad value of the file's sim: section names the file and key."""
+    p = tmp_path / 'bad_sim.yaml'
+    p.write_text(yaml.safe_dump({'name': 'x', 'robots': ['robot0'], 'duration': 10,
+                                 'sim': {'physics_rate': -1},
+                                 'trajectory': {'type': 'circle', 'center': [0, 0],
+                                                'radius': 4.0, 'period': 180}}))
+    scn = sc.load(str(p))
+
+    def params(**given):
+        return lambda name, default=None: given.get(name.lstrip('~'), default)
+
+    with pytest.raises(OptionError) as e:
+        SimConfig.check_scenario(scn, params(speedup='fast'))
+    assert e.value.name == 'speedup' and not isinstance(e.value, sc.ScenarioError)
+    with pytest.raises(sc.ScenarioError, match='sim.physics_rate: must be positive'):
+        SimConfig.check_scenario(scn, params(speedup='2'))
+    # the parameter over the file's value: nothing wrong is left
+    assert SimConfig.check_scenario(scn, params(physics_rate='50')).dt == pytest.approx(0.02)

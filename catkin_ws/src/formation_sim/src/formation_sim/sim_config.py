@@ -261,13 +261,20 @@ class SimConfig:
             hil=hil, camera=camera, tags=tags)
 
     @classmethod
-    def check_scenario(cls, scn):
-        """The simulator's options as the scenario ``scn`` alone gives them (its ``sim:``
-        section, no parameters), read as /sim will read them; a bad value raises a
-        ScenarioError naming the file and the key (run_scenario: before anything starts)."""
+    def check_scenario(cls, scn, get_param=None, roster=None):
+        """The simulator's options as /sim will read them from the scenario ``scn`` (its
+        ``sim:`` section), the parameters of ``get_param`` over it (None: none; check_sim
+        gives team.launch's arguments) and the roster (or None). A bad value from the file
+        raises a ScenarioError naming the file and the key, one from a parameter its
+        OptionError (run_scenario, check_sim: before anything starts)."""
+        if get_param is None:
+            def get_param(name, default=None):
+                return default
         try:
-            return cls.from_params(lambda name, default=None: default, scn)
+            return cls.from_params(get_param, scn, roster)
         except OptionError as e:
+            if not not_given(get_param('~' + e.name, None)):
+                raise               # (the parameter's value, not the file's)
             fail(scn.source, 'sim.' + e.name, e.problem,
                  'correct it, or leave %s out for its default (README "Scenario files")'
                  % e.name)
