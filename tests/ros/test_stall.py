@@ -20,10 +20,15 @@ def node_pid(node):
     return xmlrpc.client.ServerProxy(uri).getPid('/pytest_probe')[2]
 
 
-def sim_time(beats):
-    """Simulated time as robot0 reports it (a heartbeat on every pose: no lag to speak of)."""
-    msgs = [b for b in beats.snapshot()[-50:] if b.robot == 'robot0']
-    return msgs[-1].header.stamp.to_sec() if msgs else 0.0
+def sim_time(beats, robot='robot0'):
+    """Simulated time as ``robot`` last reported it: the newest stamp of its heartbeats (one on
+    every pose), 0 before any. Robot by robot, never from the last few messages: each
+    publisher's heartbeats come on a connection of their own, in bursts when this process
+    lags on a loaded machine (18 of one robot in a row with this process niced under three CPU
+    burners): the last 50 received can all be another robot's (a suite run with three workers
+    failed on a "stall" of 15.87 s, about the simulated time of the stall itself)."""
+    return max((b.header.stamp.to_sec() for b in beats.snapshot() if b.robot == robot),
+               default=0.0)
 
 
 def test_a_stalled_controller_keeps_its_role_and_a_killed_one_is_detected(ros):
@@ -38,18 +43,20 @@ def test_a_stalled_controller_keeps_its_role_and_a_killed_one_is_detected(ros):
         pid = node_pid('/robot2/controller')
         status = Recorder('/robot0/driver/status', DiagnosticStatus)
         status.wait_count(1, 10)
-        t_stop = sim_time(beats)
         os.kill(pid, signal.SIGSTOP)
         try:
             time.sleep(0.5)
             status.clear()
             time.sleep(1.5)            # the stall itself: 2 s of wall time
-            stalled_for = sim_time(beats) - t_stop
+            # how far time ran past the stalled robot's last heartbeat, from what the robots
+            # published (robot0 against robot2), not from when this process sent the signal
+            t_stalled, t_now = sim_time(beats, 'robot2'), sim_time(beats)
             during = len(status.snapshot())
         finally:
             os.kill(pid, signal.SIGCONT)
             status.close()
-        assert stalled_for < 0.2, stalled_for      # simulated time waited for the stalled robot
+        # simulated time waited for the stalled robot (a tick is 1/30 s)
+        assert t_now - t_stalled < 0.2, (t_stalled, t_now)
         # and the others' driver status went on (every 0.2 s of wall time, as while paused):
         # without it a 2 s stall looked like a silent driver to them, and robot0 reported
         # NO_DRIVER as time ran on (a false failure, seen in a fresh-clone CI run)
