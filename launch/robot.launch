@@ -20,11 +20,11 @@
   <param name="/use_sim_time" value="$(eval str(sim).lower() != 'false')"/>
   <!-- a robot brought back by hand: the same check as team.launch (unknown robot, bad file,
        missing mode), before any node starts -->
-  <param unless="$(arg checked)" name="/team/config_$(arg robot)" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)'"/>
+  <param unless="$(arg checked)" name="/team/config_$(arg robot)" command="$(find formation_control)/check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)'"/>
   <group ns="$(arg robot)">
     <!-- the driver's parameters (address, port, the profile's wheel geometry) from the team's
          files, loaded as its private namespace: launch_modes.driver_params -->
-    <param if="$(eval str(sim).lower() != 'true')" name="epuck2_driver" type="yaml" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)' --driver"/>
+    <param if="$(eval str(sim).lower() != 'true')" name="epuck2_driver" type="yaml" command="$(find formation_control)/check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --robot '$(arg robot)' --driver"/>
     <node if="$(eval str(sim).lower() != 'true')" pkg="epuck2_driver" type="epuck2_driver" name="epuck2_driver"
           output="log" machine="$(arg machine)"/>
     <node pkg="formation_control" type="controller" name="controller" output="log"

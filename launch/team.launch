@@ -27,11 +27,11 @@
   <param name="/use_sim_time" value="$(eval str(sim).lower() != 'false')"/>
   <!-- Checked while roslaunch reads this file, before any node starts: a bad scenario, roster,
        formation or mode stops roslaunch (non-zero exit) with the file, the key and the fix. -->
-  <param name="/team/config" command="rosrun formation_control check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)'"/>
+  <param name="/team/config" command="$(find formation_control)/check_team --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)'"/>
 
   <!-- ... and the simulator's options as /sim will read them (the scenario's sim: section,
        speedup, clock_period) -->
-  <param if="$(eval str(sim).lower() != 'false')" name="/sim/checked" command="rosrun formation_sim check_sim --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --speedup '$(arg speedup)' --clock_period '$(arg clock_period)'"/>
+  <param if="$(eval str(sim).lower() != 'false')" name="/sim/checked" command="$(find formation_sim)/check_sim --scenario '$(arg scenario)' --robots '$(arg robots)' --roster '$(arg roster)' --formations '$(arg formations)' --formation '$(arg formation)' --sim '$(arg sim)' --localization '$(arg localization)' --speedup '$(arg speedup)' --clock_period '$(arg clock_period)'"/>
 
   <node if="$(eval str(sim).lower() != 'false')" pkg="formation_sim" type="sim" name="sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
