@@ -325,7 +325,7 @@ def bench_rospy_ceiling(env):
 def bench_s4():
     out = tempfile.mkdtemp(prefix='fc_bench_s4_')
     res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', 's4_nominal', '--out', out,
-                          '--quiet'], check=False, stdout=subprocess.DEVNULL)
+                          '--quiet', '--no-plots'], check=False, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, 'report.json')) as f:
         rep = json.load(f)
     passed = res.returncode == 0
@@ -364,7 +364,7 @@ def bench_s4_failures():
     for name in S4_CASES:
         out = tempfile.mkdtemp(prefix='fc_bench_%s_' % name)
         res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', name, '--out', out,
-                              '--quiet'], check=False, stdout=subprocess.DEVNULL)
+                              '--quiet', '--no-plots'], check=False, stdout=subprocess.DEVNULL)
         with open(os.path.join(out, 'report.json')) as f:
             rep = json.load(f)
         counted = res.returncode == 0

@@ -16,9 +16,12 @@ from harness import ROOT
 DATA = os.path.join(ROOT, 'tests', 'data')
 
 
-def run_scenario(ros_env, scenario, out, timeout=900, sim='true', localization=''):
+def run_scenario(ros_env, scenario, out, timeout=900, sim='true', localization='', plots=False):
+    """``rosrun formation_sim run_scenario``; without the plots unless asked (``plots``): the
+    tests read the report and the bag, and the plots cost about 2 s of CPU a run."""
     return subprocess.run(['rosrun', 'formation_sim', 'run_scenario', scenario, '--out',
-                           str(out), '--quiet', '--sim', sim, '--localization', localization],
+                           str(out), '--quiet', '--sim', sim, '--localization', localization]
+                          + ([] if plots else ['--no-plots']),
                           env=ros_env.env, capture_output=True, text=True, timeout=timeout)
 
 
@@ -105,7 +108,7 @@ AVOIDANCE = {'s3_1': 0.09, 's3_2': 0.09, 's3_3': 0.09, 'e3_1': 0.05}
 
 @pytest.mark.parametrize('name', sorted(AVOIDANCE))
 def test_avoidance_scenarios_meet_their_expectations(ros_env, tmp_path, name):
-    res = run_scenario(ros_env, name, tmp_path)
+    res = run_scenario(ros_env, name, tmp_path, plots=True)
     assert res.returncode == 0, res.stdout + res.stderr
     rep = report(tmp_path)
     assert rep['passed'] and rep['contacts'] == 0
@@ -120,6 +123,7 @@ LEADER_RMS, SLOT_RMS = 2e-6, 1e-6    # [m] S4 nominal after 60 s (runs: 0.54 um,
 def test_s4_rhombus_holds_its_slots_and_records_the_bag(ros_env, tmp_path):
     res = run_scenario(ros_env, 's4_nominal', tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
+    assert not list(tmp_path.glob('*.png')), 'plots from a run with --no-plots'
     rep = report(tmp_path)
     assert rep['leader_tracking_error_rms_m'] <= LEADER_RMS
     assert rep['slot_error_rms_m'] <= SLOT_RMS

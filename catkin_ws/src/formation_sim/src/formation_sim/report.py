@@ -22,7 +22,7 @@ import numpy as np
 from formation_control.formation_controller import FormationController
 from formation_control.profiles import get_profile
 from formation_control.roles import role_conflict
-from formation_sim import metrics, plots
+from formation_sim import metrics
 from formation_sim.runlog import load_run
 
 STEADY_FROM = 60.0     # [s] steady state starts here, or at half the run if that is sooner
@@ -244,18 +244,21 @@ def make_report(run, scn, wall, live=None):
 
 
 def write_plots(out, a):
-    """The run's plots into folder ``out``; returns their paths."""
+    """The run's plots into folder ``out``; returns their paths. (matplotlib is imported here,
+    not with this module: a run without plots, and the runner's own start, do without it.)"""
+    from formation_sim import plots
     # the avoidance region's margin, drawn around the obstacles
     margin = FormationController(a.profile, a.traj, a.scn.slots, a.scn.controller).avoider.delta
     return plots.plot_all(out, a.run, a.tl, a.traj, a.scn.obstacles, a.profile.radius, margin,
                           a.scn.events, a.min_dist)
 
 
-def analyse(scn, bag, out, wall, live=None):
+def analyse(scn, bag, out, wall, live=None, plots=True):
     """Report and plots of the run recorded in ``bag`` from scenario ``scn``: writes
-    out/report.json and out/*.png; returns (report, plot paths). ``live``: ``Live`` or None."""
+    out/report.json and, with ``plots``, out/*.png; returns (report, plot paths). ``live``:
+    ``Live`` or None."""
     a = analyse_run(load_run(bag, scn.robots, poses=False), scn)
     report = report_of(a, wall, live)
     with open(os.path.join(out, 'report.json'), 'w') as f:
         json.dump(report, f, indent=2)
-    return report, write_plots(out, a)
+    return report, write_plots(out, a) if plots else []
