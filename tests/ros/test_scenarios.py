@@ -69,13 +69,13 @@ def report(out):
 
 # Goals of issue 14 the team does not meet yet (README "Re-formation"): the scenario file keeps
 # the goal and the run reports it failed; the test lets exactly these checks fail (a pattern of
-# the check's text, its figure captured), and only while the figure stays within the ceiling:
-# the bound these cases had before issue 14 (S4 15 s, E4 60 s), for the new cases about 1.5x
-# what the runs measured. Nothing else may fail.
+# the check's text, its figure captured), and only while the figure stays within the ceiling,
+# a little above what the runs measure (it was E4's bound before issue 14, 60 s, which let a
+# fourfold regression pass). Nothing else may fail.
 FALLS_SHORT = {
     # name: [(pattern, ceiling [s])]                                  measured, goal
     # (run one lap earlier in the suite: lap_earlier)
-    'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=79 ', 60)],       # 12.7, 10
+    'e4_fail_role1': [(r're-formed \(within 0.01 m\) ([\d.]+) s after t=79 ', 15)],       # 12.7, 10
 }
 
 
@@ -182,18 +182,22 @@ def roles_in_bag(path):
 
 @pytest.fixture(scope='module')
 def s4_leader_failure(ros_env, tmp_path_factory):
-    """One run of s4_leader_failure on the idle machine, shared by the S4 test and the
-    reproduction test: (runner result, output folder)."""
+    """One run of s4_leader_failure one lap earlier (``lap_earlier``: the leader killed at
+    t = 79 s, back at 220 s, 300 s in all) on the idle machine, shared by the S4 test and the
+    reproduction test, which runs the same file again: (runner result, output folder, the
+    file)."""
     out = tmp_path_factory.mktemp('s4_leader_failure')
-    return run_scenario(ros_env, 's4_leader_failure', out), out
+    path = lap_earlier('s4_leader_failure', out)
+    return run_scenario(ros_env, path, out), out, path
 
 
 @pytest.mark.xdist_group('s4_leader_failure')     # one worker runs the shared run once
 def test_s4_leader_failure_and_recovery(s4_leader_failure):
-    """Thesis S4: the leader killed at t = 259 s is replaced by role 1 within 0.3 s, which then
-    drives onto the reference; the failed leader comes back at 400 s as a new robot on role 3
-    and the team re-forms with it; nobody comes closer than 2 Rr + 2 cm."""
-    res, out = s4_leader_failure
+    """Thesis S4 (one lap earlier): the leader killed at t = 79 s (259 s in the thesis) is
+    replaced by role 1 within 0.3 s, which then drives onto the reference; the failed leader
+    comes back at 220 s (400 s) as a new robot on role 3 and the team re-forms with it; nobody
+    comes closer than 2 Rr + 2 cm."""
+    res, out, _ = s4_leader_failure
     assert_verdicts(res, out, 's4_leader_failure')
     rep = report(out)
     tables = roles_in_bag(out / 'run.bag')
@@ -201,20 +205,20 @@ def test_s4_leader_failure_and_recovery(s4_leader_failure):
     assert seq == FAILURE_TABLES['leader_failure']
     epochs = [e for _, e, _, _ in tables]
     assert epochs == sorted(set(epochs))
-    latency = rep['detection_latency_s']['kill robot0 at 259']
+    latency = rep['detection_latency_s']['kill robot0 at 79']
     assert latency is not None and 0.0 < latency <= 0.3
     assert rep['min_inter_robot_distance_m'] >= GENERIC_MIN
     assert rep['contacts'] == 0
-    assert rep['reformation_time_s']['kill robot0 at 259'] <= 15.0
-    assert rep['join_time_s']['launch robot0 at 400'] <= 1.0
-    assert rep['reformation_time_s']['launch robot0 at 400'] <= 70.0
+    assert rep['reformation_time_s']['kill robot0 at 79'] <= 15.0
+    assert rep['join_time_s']['launch robot0 at 220'] <= 1.0
+    assert rep['reformation_time_s']['launch robot0 at 220'] <= 70.0
     tracking = [c for c in rep['checks'] if c['check'].startswith('max tracking error of robot1')]
     assert len(tracking) == 1 and tracking[0]['ok']
-    # the failed leader stops where it is at t = 259 (thesis section 4.3) in every run: a stop
+    # the failed leader stops where it is at t = 79 (thesis section 4.3) in every run: a stop
     # lost to a race let it coast on for the watchdog's 0.5 s, 7 cm, and moved every figure after
     with rosbag.Bag(str(out / 'run.bag')) as bag:
         xy = [(m.pose.pose.position.x, m.pose.pose.position.y) for _, m, _ in bag.read_messages(
-            ['/robot0/ground_truth']) if 259.0 <= m.header.stamp.to_sec() <= 399.9]
+            ['/robot0/ground_truth']) if 79.0 <= m.header.stamp.to_sec() <= 219.9]
     assert len(xy) > 1000 and np.ptp(np.array(xy), axis=0).max() < 1e-9
 
 
@@ -234,15 +238,15 @@ def figures(out):
 
 @pytest.mark.xdist_group('s4_leader_failure')
 def test_s4_leader_failure_reproduces_on_a_loaded_machine(ros_env, tmp_path, s4_leader_failure):
-    """The tick order (README "Tick order"): s4_leader_failure on the idle machine and with two
-    CPU burners running gives the same verdicts, role tables and detection latencies,
-    re-formation times within 0.1 s and the minimum distance within 1 mm."""
-    res, idle = s4_leader_failure
+    """The tick order (README "Tick order"): s4_leader_failure (one lap earlier) on the idle
+    machine and with two CPU burners running gives the same verdicts, role tables and
+    detection latencies, re-formation times within 0.1 s and the minimum distance within 1 mm."""
+    res, idle, path = s4_leader_failure
     assert_verdicts(res, idle, 's4_leader_failure')
     runs = [figures(idle)]
     burners = burn_cpus(2)
     try:
-        res = run_scenario(ros_env, 's4_leader_failure', tmp_path)
+        res = run_scenario(ros_env, path, tmp_path)
     finally:
         for b in burners:
             b.kill()
