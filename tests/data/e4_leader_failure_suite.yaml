@@ -1,8 +1,8 @@
 # E4's leader failure (catkin_ws/src/formation_control/scenarios/e4_leader_failure.yaml) with
 # its phases shortened for the suite, which runs it in camera mode (the camera's render and
 # detection cost about 5x the rest of a run) and in hil: the leader killed at t = 80 s instead
-# of after one lap, brought back at 160 s, the run over at 200 s; the same expectations at the
-# same distances from the events, the settled windows shorter.
+# of after one lap, brought back at 160 s, the run over at 200 s; the same expectations, the
+# settled windows shorter (robot1's tracking from 60 s after the failure, not 80 s).
 name: e4_leader_failure_suite
 robots: [robot0, robot1, robot2, robot3]
 profile: epuck2
