@@ -10,7 +10,8 @@ def scenario_rtf(name, *args):
     """(real-time factor, passed) of ``rosrun formation_sim run_scenario name args``."""
     out = tempfile.mkdtemp(prefix='fc_bench_%s_' % os.path.basename(name).split('.')[0])
     res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', name, '--out', out,
-                          '--quiet', '--no-plots'] + list(args), check=False, stdout=subprocess.DEVNULL)
+                          '--quiet', '--no-plots'] + list(args), check=False,
+                         stdout=subprocess.DEVNULL)
     with open(os.path.join(out, 'report.json')) as f:
         return json.load(f)['real_time_factor'], res.returncode == 0
 

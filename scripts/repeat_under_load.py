@@ -38,7 +38,8 @@ def main(argv=None):
         for k in range(args.runs):
             out = os.path.join(args.out, 'run%02d' % k)
             code = subprocess.call(['rosrun', 'formation_sim', 'run_scenario', args.scenario,
-                                    '--out', out, '--quiet', '--no-plots'], stdout=subprocess.DEVNULL)
+                                    '--out', out, '--quiet', '--no-plots'],
+                                   stdout=subprocess.DEVNULL)
             rep = json.load(open(os.path.join(out, 'report.json'))) if code in (0, 1) else {}
             rows.append((k, code, slot_check(rep), rep.get('real_time_factor'),
                          len(rep.get('role_changes', []))))

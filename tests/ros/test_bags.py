@@ -22,9 +22,9 @@ TOL = 1e-6          # [m/s], [rad/s] as tests/unit/test_replay.py
 def test_minimal_compressed_bag_is_checked_and_replayed(ros_env, tmp_path):
     out = tmp_path / 'run'
     res = subprocess.run(['rosrun', 'formation_sim', 'run_scenario', SMALL_KILL, '--out',
-                          str(out), '--quiet', '--no-plots', '--bag-topics', 'minimal', '--bag-compression',
-                          'bz2', '--speedup', '2'], env=ros_env.env, capture_output=True,
-                         text=True, timeout=600)
+                          str(out), '--quiet', '--no-plots', '--bag-topics', 'minimal',
+                          '--bag-compression', 'bz2', '--speedup', '2'], env=ros_env.env,
+                         capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stdout + res.stderr
     bag = out / 'run.bag'
     assert not os.path.exists(out / 'run.orig.bag')
